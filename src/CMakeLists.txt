@@ -1,0 +1,6 @@
+add_subdirectory(common)
+add_subdirectory(model)
+add_subdirectory(scenario)
+add_subdirectory(control)
+add_subdirectory(sim)
+add_subdirectory(cost)

@@ -1,0 +1,106 @@
+#include "cost/metrics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "model/mixer.h"
+
+namespace quadtune::cost {
+
+MetricsAccumulator::MetricsAccumulator(const model::Airframe& airframe,
+                                       const MetricsOptions& options)
+    : airframe_(airframe), options_(options) {}
+
+void MetricsAccumulator::OnSample(std::int64_t /*k*/, const sim::Sample& s) {
+  const Eigen::Vector3d e = s.x.p - s.r.p;
+  const double F = s.u.F;
+  if (n_ == 0) {
+    f_min_ = f_max_ = F;
+  }
+  f_min_ = std::min(f_min_, F);
+  f_max_ = std::max(f_max_, F);
+  sum_f2_ += F * F;
+  tau_max_ = tau_max_.cwiseMax(s.u.tau.cwiseAbs());
+  sum_tau2_ += s.u.tau.cwiseAbs2();
+  tilt_max_ = std::max(tilt_max_, sim::Tilt(s.x.q));
+  const model::RotorCommand rc = model::MixInverse(airframe_, F, s.u.tau);
+  if (F <= 0.0) ++n_nonpos_;
+  if (F <= 0.0 || rc.saturated()) ++n_sat_;
+  Eigen::Vector3d eq = s.x.q - s.s.q_d;
+  eq[2] = std::remainder(eq[2], 2.0 * std::numbers::pi);  // yaw error wrapped to (-pi, pi]
+  t_.push_back(s.t);
+  eq_.push_back(eq.norm());
+  ++n_;
+  // The window is [t_ss, T]; the tolerance absorbs k * sample_period rounding.
+  if (s.t >= options_.t_ss - 1e-9) {
+    if (n_ss_ == 0) {
+      f_max_ss_ = F;
+    }
+    ++n_ss_;
+    sum_e2_ += e.squaredNorm();
+    sum_e2_axis_ += e.cwiseAbs2();
+    err_max_ = std::max(err_max_, e.norm());
+    dtilde_max_ = dtilde_max_.cwiseMax((s.d - s.s.d_hat).cwiseAbs());
+    tautilde_max_ = tautilde_max_.cwiseMax((s.tau_d - s.s.tau_hat).cwiseAbs());
+    f_max_ss_ = std::max(f_max_ss_, F);
+    tau_max_ss_ = tau_max_ss_.cwiseMax(s.u.tau.cwiseAbs());
+    if (options_.keep_steady_errors) steady_errors_.push_back(e);
+  }
+}
+
+Metrics MetricsAccumulator::Finish(const sim::SimulationResult& result) const {
+  Metrics m;
+  m.status = std::string(sim::ToString(result.status));
+  m.message = result.message;
+  m.sim_seconds = result.t_end;
+  m.samples = n_;
+  m.steady_samples = n_ss_;
+  if (n_ > 0) {
+    const double n = static_cast<double>(n_);
+    m.thrust_min = f_min_;
+    m.thrust_max = f_max_;
+    m.thrust_rms = std::sqrt(sum_f2_ / n);
+    m.torque_abs_max = tau_max_;
+    m.torque_rms = (sum_tau2_ / n).cwiseSqrt();
+    m.tilt_max_deg = tilt_max_ * 180.0 / std::numbers::pi;
+    m.saturation_fraction = static_cast<double>(n_sat_) / n;
+    m.thrust_nonpositive_fraction = static_cast<double>(n_nonpos_) / n;
+    m.attitude_error_max = *std::max_element(eq_.begin(), eq_.end());
+    // Settling: the first sample time after which the error never leaves the band.
+    std::size_t last_out = eq_.size();
+    for (std::size_t i = eq_.size(); i-- > 0;) {
+      if (eq_[i] > options_.settling_band) {
+        last_out = i;
+        break;
+      }
+    }
+    if (last_out == eq_.size()) {
+      m.settling_time_attitude = t_.front();
+      m.attitude_settled = true;
+    } else if (last_out + 1 < eq_.size()) {
+      m.settling_time_attitude = t_[last_out + 1];
+      m.attitude_settled = true;
+    } else {
+      m.settling_time_attitude = t_.back();
+      m.attitude_settled = false;
+    }
+  }
+  if (n_ss_ > 0) {
+    const double n = static_cast<double>(n_ss_);
+    m.rmse_steady = std::sqrt(sum_e2_ / n);
+    m.rmse_steady_axis = (sum_e2_axis_ / n).cwiseSqrt();
+    m.err_max_steady = err_max_;
+    m.dtilde_max_steady = dtilde_max_;
+    m.tautilde_max_steady = tautilde_max_;
+    m.input_overshoot_thrust = f_max_ss_ > 0.0 ? (f_max_ - f_max_ss_) / f_max_ss_ : Metrics::kNaN;
+    for (int i = 0; i < 3; ++i) {
+      m.input_overshoot_torque[i] =
+          tau_max_ss_[i] > 0.0 ? (tau_max_[i] - tau_max_ss_[i]) / tau_max_ss_[i] : Metrics::kNaN;
+    }
+    m.steady_errors = steady_errors_;
+  }
+  return m;
+}
+
+}  // namespace quadtune::cost

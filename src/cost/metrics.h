@@ -1,0 +1,71 @@
+// Metrics of one closed-loop run, accumulated sample by sample (see README "Metrics" for the
+// precise definitions; names here match the keys of metrics.json).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "model/airframe.h"
+#include "sim/simulate.h"
+
+namespace quadtune::cost {
+
+struct MetricsOptions {
+  double t_ss = 0.0;               ///< Start of the steady-state window [s], in [0, duration).
+  double settling_band = 0.01;     ///< Attitude settling band on ||q - q_d|| [rad], > 0.
+  bool keep_steady_errors = false; ///< Keep e_p samples of the window (Ceres residuals).
+};
+
+struct Metrics {
+  static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  std::string status = "not_run";  ///< "ok" or the stop reason of the run.
+  std::string message;             ///< The simulator's message.
+  double sim_seconds = 0.0;        ///< Simulated time reached [s].
+  std::int64_t samples = 0;        ///< Samples seen.
+  std::int64_t steady_samples = 0; ///< Samples in the steady-state window.
+  double rmse_steady = kNaN;       ///< sqrt(mean ||p - p_r||^2) over [t_ss, T] [m].
+  Eigen::Vector3d rmse_steady_axis = Eigen::Vector3d::Constant(kNaN);  ///< Per axis [m].
+  double err_max_steady = kNaN;    ///< max ||p - p_r|| over [t_ss, T] [m].
+  Eigen::Vector3d dtilde_max_steady = Eigen::Vector3d::Constant(kNaN);   ///< max |d_i - dhat_i| [m/s^2].
+  Eigen::Vector3d tautilde_max_steady = Eigen::Vector3d::Constant(kNaN); ///< [rad/s^2].
+  double thrust_min = kNaN, thrust_max = kNaN;  ///< Over the run [N].
+  double thrust_rms = kNaN;                     ///< RMS of F over the run [N].
+  Eigen::Vector3d torque_abs_max = Eigen::Vector3d::Constant(kNaN);  ///< max |tau_i| [N m].
+  Eigen::Vector3d torque_rms = Eigen::Vector3d::Constant(kNaN);      ///< RMS of tau_i [N m].
+  double tilt_max_deg = kNaN;      ///< max acos(cos phi cos theta) over the run [deg].
+  double attitude_error_max = kNaN;  ///< max ||q - q_d|| over the run [rad].
+  double settling_time_attitude = kNaN;  ///< First t after which ||q - q_d|| <= band [s].
+  bool attitude_settled = false;   ///< False when the error is above the band at the end.
+  double input_overshoot_thrust = kNaN;  ///< (max F - max_ss F) / max_ss F.
+  Eigen::Vector3d input_overshoot_torque = Eigen::Vector3d::Constant(kNaN);  ///< Same per |tau_i|.
+  double saturation_fraction = kNaN;     ///< Share of samples with a rotor out of range or F <= 0.
+  double thrust_nonpositive_fraction = kNaN;  ///< Share of samples with F <= 0.
+  std::vector<Eigen::Vector3d> steady_errors;  ///< e_p in the window, if kept.
+};
+
+/// Observer that accumulates Metrics; call Finish() after Simulate().
+class MetricsAccumulator final : public sim::SampleObserver {
+ public:
+  MetricsAccumulator(const model::Airframe& airframe, const MetricsOptions& options);
+  void OnSample(std::int64_t k, const sim::Sample& sample) override;
+  [[nodiscard]] Metrics Finish(const sim::SimulationResult& result) const;
+
+ private:
+  model::Airframe airframe_;
+  MetricsOptions options_;
+  std::int64_t n_ = 0, n_ss_ = 0, n_sat_ = 0, n_nonpos_ = 0;
+  double sum_e2_ = 0.0, err_max_ = 0.0, f_min_ = 0.0, f_max_ = 0.0, f_max_ss_ = 0.0, sum_f2_ = 0.0,
+         tilt_max_ = 0.0;
+  Eigen::Vector3d sum_e2_axis_ = Eigen::Vector3d::Zero(), dtilde_max_ = Eigen::Vector3d::Zero(),
+                  tautilde_max_ = Eigen::Vector3d::Zero(), tau_max_ = Eigen::Vector3d::Zero(),
+                  tau_max_ss_ = Eigen::Vector3d::Zero(), sum_tau2_ = Eigen::Vector3d::Zero();
+  std::vector<double> t_, eq_;  // attitude error history for the settling time
+  std::vector<Eigen::Vector3d> steady_errors_;
+};
+
+}  // namespace quadtune::cost

@@ -1,0 +1,52 @@
+// The paper's plant [HaPark2022, Eqs. (1)-(2)]: translational dynamics in the inertial frame
+// with Z-Y-X Euler angles, rotational dynamics with Euler-angle rates treated as body rates.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "model/airframe.h"
+
+namespace quadtune::model {
+
+/// Rigid-body state of the plant, also what a controller measures.
+struct RigidState {
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();      ///< Position p = [x, y, z] [m], inertial.
+  Eigen::Vector3d p_dot = Eigen::Vector3d::Zero();  ///< Velocity p' [m/s], inertial.
+  Eigen::Vector3d q = Eigen::Vector3d::Zero();      ///< Euler angles [phi, theta, psi] [rad].
+  Eigen::Vector3d q_dot = Eigen::Vector3d::Zero();  ///< Euler-angle rates q' [rad/s].
+
+  bool operator==(const RigidState&) const = default;
+};
+
+/// Third column of Rz(psi) Ry(theta) Rx(phi): the thrust direction in (1).
+///   R(q) = [c_psi s_theta c_phi + s_psi s_phi, s_psi s_theta c_phi - c_psi s_phi, c_theta c_phi]
+/// (the published second row "s_psi s_phi c_phi" is a typo; see equations.md).
+template <typename T>
+Eigen::Matrix<T, 3, 1> ThrustDirection(const Eigen::Matrix<T, 3, 1>& q) {
+  using std::cos;
+  using std::sin;
+  const T c_phi = cos(q[0]), s_phi = sin(q[0]);
+  const T c_theta = cos(q[1]), s_theta = sin(q[1]);
+  const T c_psi = cos(q[2]), s_psi = sin(q[2]);
+  return Eigen::Matrix<T, 3, 1>(c_psi * s_theta * c_phi + s_psi * s_phi,
+                                s_psi * s_theta * c_phi - c_psi * s_phi, c_theta * c_phi);
+}
+
+/// Gyroscopic term of (2): C(q') = [(Jyy-Jzz) theta' psi', (Jzz-Jxx) phi' psi', (Jxx-Jyy) phi' theta'].
+template <typename T>
+Eigen::Matrix<T, 3, 1> Gyroscopic(const Eigen::Vector3d& J, const Eigen::Matrix<T, 3, 1>& q_dot) {
+  return Eigen::Matrix<T, 3, 1>((J[1] - J[2]) * q_dot[1] * q_dot[2],
+                                (J[2] - J[0]) * q_dot[0] * q_dot[2],
+                                (J[0] - J[1]) * q_dot[0] * q_dot[1]);
+}
+
+/// Accelerations of the paper's plant:
+///   p'' = R(q) F/m + d - G,  G = [0, 0, g]                         (1)
+///   q'' = J^-1 C(q') + J^-1 tau + tau_d                            (2)
+/// `d` [m/s^2] and `tau_d` [rad/s^2] are the disturbances at acceleration level.
+void PlantAccelerations(const Airframe& airframe, const RigidState& x, double F,
+                        const Eigen::Vector3d& tau, const Eigen::Vector3d& d,
+                        const Eigen::Vector3d& tau_d, Eigen::Vector3d* p_ddot,
+                        Eigen::Vector3d* q_ddot);
+
+}  // namespace quadtune::model

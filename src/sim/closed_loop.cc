@@ -1,0 +1,78 @@
+#include "sim/closed_loop.h"
+
+namespace quadtune::sim {
+
+model::RigidState PlantPart(const State& x) {
+  model::RigidState s;
+  s.p = x.segment<3>(0);
+  s.p_dot = x.segment<3>(3);
+  s.q = x.segment<3>(6);
+  s.q_dot = x.segment<3>(9);
+  return s;
+}
+
+void SetPlantPart(const model::RigidState& s, State* x) {
+  x->segment<3>(0) = s.p;
+  x->segment<3>(3) = s.p_dot;
+  x->segment<3>(6) = s.q;
+  x->segment<3>(9) = s.q_dot;
+}
+
+ClosedLoop::ClosedLoop(const model::Airframe& airframe, const control::Controller& controller,
+                       const scenario::Scenario& scenario)
+    : plant_(airframe), controller_(controller), scenario_(scenario) {
+  plant_.m = airframe.m * scenario.mass_scale;
+}
+
+State ClosedLoop::InitialState() const {
+  State x(size());
+  SetPlantPart(scenario_.initial, &x);
+  const scenario::ReferenceSample r = scenario_.reference.Sample(0.0);
+  x.tail(controller_.state_size()) = controller_.InitialState(0.0, scenario_.initial, r);
+  return x;
+}
+
+void ClosedLoop::EvaluateController(double t, const State& x, const NoiseSample& n,
+                                    control::ControlOutput* u, control::ControllerState* z_dot,
+                                    Sample* sample) const {
+  const int nz = controller_.state_size();
+  model::RigidState y = PlantPart(x);
+  if (sample != nullptr) sample->x = y;
+  y.q += n.q;
+  y.q_dot += n.q_dot;
+  const scenario::ReferenceSample r = scenario_.reference.Sample(t);
+  const control::ControllerState z = x.tail(nz);
+  controller_.Evaluate(t, y, r, z, u, z_dot, sample != nullptr ? &sample->s : nullptr);
+  if (sample != nullptr) {
+    sample->t = t;
+    sample->u = *u;
+    sample->r = r;
+    sample->d = scenario_.d.Value(t);
+    sample->tau_d = scenario_.tau_d.Value(t);
+  }
+}
+
+void ClosedLoop::PlantDerivative(double t, const State& x, const control::ControlOutput& u,
+                                 State* x_dot) const {
+  const model::RigidState s = PlantPart(x);
+  Eigen::Vector3d p_ddot, q_ddot;
+  model::PlantAccelerations(plant_, s, u.F, u.tau, scenario_.d.Value(t), scenario_.tau_d.Value(t),
+                            &p_ddot, &q_ddot);
+  x_dot->segment<3>(0) = s.p_dot;
+  x_dot->segment<3>(3) = p_ddot;
+  x_dot->segment<3>(6) = s.q_dot;
+  x_dot->segment<3>(9) = q_ddot;
+}
+
+void ClosedLoop::Derivative(double t, const State& x, const NoiseSample& n, State* x_dot,
+                            Sample* sample) const {
+  const int nz = controller_.state_size();
+  x_dot->resize(size());
+  control::ControlOutput u;
+  control::ControllerState z_dot(nz);
+  EvaluateController(t, x, n, &u, &z_dot, sample);
+  PlantDerivative(t, x, u, x_dot);
+  x_dot->tail(nz) = z_dot;
+}
+
+}  // namespace quadtune::sim

@@ -1,0 +1,72 @@
+// ClosedLoop: plant (1)-(2) + controller + scenario as one ODE x' = f(t, x). For DOB-DSC the
+// state has 23 numbers: p, p', q, q' (12) followed by the controller's internal state (11).
+#pragma once
+
+#include <Eigen/Core>
+
+#include "control/controller.h"
+#include "model/airframe.h"
+#include "model/plant.h"
+#include "scenario/scenario.h"
+
+namespace quadtune::sim {
+
+inline constexpr int kPlantStates = 12;
+inline constexpr int kMaxStates = kPlantStates + control::kMaxControllerStates;
+using State = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxStates, 1>;
+
+/// Measurement noise held over one sample: added to the measured q and q'.
+struct NoiseSample {
+  Eigen::Vector3d q = Eigen::Vector3d::Zero();
+  Eigen::Vector3d q_dot = Eigen::Vector3d::Zero();
+};
+
+/// Every signal of the loop at one time; what traces and metrics are made of.
+struct Sample {
+  double t = 0.0;                 ///< [s]
+  model::RigidState x;            ///< True plant state.
+  control::ControlOutput u;       ///< Commanded F [N], tau [N m].
+  control::ControlSignals s;      ///< Estimates and desired angles.
+  Eigen::Vector3d d = Eigen::Vector3d::Zero();      ///< True d(t) [m/s^2].
+  Eigen::Vector3d tau_d = Eigen::Vector3d::Zero();  ///< True tau_d(t) [rad/s^2].
+  scenario::ReferenceSample r{};  ///< Reference at t.
+};
+
+[[nodiscard]] model::RigidState PlantPart(const State& x);
+void SetPlantPart(const model::RigidState& s, State* x);
+
+class ClosedLoop {
+ public:
+  /// `airframe` is the nominal airframe; the plant uses it with the scenario's mass scale.
+  /// The references must outlive the ClosedLoop.
+  ClosedLoop(const model::Airframe& airframe, const control::Controller& controller,
+             const scenario::Scenario& scenario);
+
+  [[nodiscard]] int size() const { return kPlantStates + controller_.state_size(); }
+  [[nodiscard]] State InitialState() const;
+
+  /// Continuous loop: x' = f(t, x) with the controller seeing q + n.q, q' + n.q_dot.
+  /// Fills `sample` at (t, x) when not null.
+  void Derivative(double t, const State& x, const NoiseSample& n, State* x_dot,
+                  Sample* sample) const;
+
+  /// Controller alone at (t, x): output, dz/dt and signals (for the sampled loop).
+  void EvaluateController(double t, const State& x, const NoiseSample& n,
+                          control::ControlOutput* u, control::ControllerState* z_dot,
+                          Sample* sample) const;
+
+  /// Plant alone with the command held: the first 12 entries of x' (sampled loop).
+  void PlantDerivative(double t, const State& x, const control::ControlOutput& u,
+                       State* x_dot) const;
+
+  [[nodiscard]] const model::Airframe& plant_airframe() const { return plant_; }
+  [[nodiscard]] const control::Controller& controller() const { return controller_; }
+  [[nodiscard]] const scenario::Scenario& scenario() const { return scenario_; }
+
+ private:
+  model::Airframe plant_;
+  const control::Controller& controller_;
+  const scenario::Scenario& scenario_;
+};
+
+}  // namespace quadtune::sim

@@ -1,0 +1,455 @@
+#include "sim/simulate.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+namespace quadtune::sim {
+
+std::string_view ToString(LoopType loop) {
+  return loop == LoopType::kContinuous ? "continuous" : "sampled";
+}
+
+std::string_view ToString(IntegratorType integrator) {
+  return integrator == IntegratorType::kRk4 ? "rk4" : "dopri5";
+}
+
+std::string_view ToString(SimulationStatus status) {
+  switch (status) {
+    case SimulationStatus::kNotRun: return "not_run";
+    case SimulationStatus::kCompleted: return "ok";
+    case SimulationStatus::kNonFinite: return "non_finite";
+    case SimulationStatus::kTiltLimit: return "tilt_limit";
+    case SimulationStatus::kPositionErrorLimit: return "position_error_limit";
+    case SimulationStatus::kStepSizeUnderflow: return "step_size_underflow";
+    case SimulationStatus::kMaxSteps: return "max_steps";
+  }
+  return "unknown";
+}
+
+double Tilt(const Eigen::Vector3d& q) {
+  return std::acos(std::clamp(std::cos(q[0]) * std::cos(q[1]), -1.0, 1.0));
+}
+
+namespace {
+
+/// True when a / b is an integer >= 1 to within rounding of the decimal inputs.
+bool IsMultiple(double a, double b) {
+  const double r = a / b;
+  return r >= 1.0 - 1e-9 && std::abs(r - std::round(r)) <= 1e-9 * r;
+}
+
+std::int64_t Ratio(double a, double b) { return std::llround(a / b); }
+
+std::string Fmt(const char* format, double a, double b = 0.0, double c = 0.0) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, format, a, b, c);
+  return buf;
+}
+
+}  // namespace
+
+std::vector<ValidationError> SimulationOptions::Validate(const std::string& prefix) const {
+  std::vector<ValidationError> errors;
+  auto bad = [&](const std::string& key, const std::string& message) {
+    errors.push_back({.key_path = prefix + key, .message = message});
+  };
+  auto positive = [&](const char* key, double v) {
+    if (!(std::isfinite(v) && v > 0.0)) {
+      bad(key, "expected a finite number > 0, got " + std::to_string(v));
+      return false;
+    }
+    return true;
+  };
+  const bool ok_duration = positive("duration", duration);
+  const bool ok_step = positive("step", step);
+  positive("rtol", rtol);
+  positive("atol", atol);
+  positive("max_step", max_step);
+  const bool ok_control = positive("control_period", control_period);
+  const bool ok_sample = positive("sample_period", sample_period);
+  const bool ok_noise = positive("noise_period", noise_period);
+  if (!(tilt_limit > 0.0 && tilt_limit < std::numbers::pi / 2)) {
+    bad("tilt_limit_deg", "expected a tilt limit in (0, 90) degrees: tan(phi), tan(theta) of (5) "
+                          "are singular at 90");
+  }
+  positive("position_error_limit", position_error_limit);
+  if (max_steps <= 0) bad("max_steps", "expected a positive integer");
+  if (!(ok_duration && ok_step && ok_control && ok_sample && ok_noise)) return errors;
+  const bool rk4_continuous = loop == LoopType::kContinuous && integrator == IntegratorType::kRk4;
+  if (rk4_continuous && !IsMultiple(duration, step)) {
+    bad("step", Fmt("the RK4 step %g s must divide the duration %g s", step, duration));
+  }
+  if (rk4_continuous && !IsMultiple(sample_period, step)) {
+    bad("sample_period",
+        Fmt("expected a multiple of the RK4 step %g s, got %g s", step, sample_period));
+  }
+  if (rk4_continuous && !IsMultiple(noise_period, step)) {
+    bad("noise_period",
+        Fmt("expected a multiple of the RK4 step %g s, got %g s", step, noise_period));
+  }
+  if (loop == LoopType::kSampled) {
+    if (!IsMultiple(duration, control_period)) {
+      bad("control_rate", Fmt("the control period %g s must divide the duration %g s",
+                              control_period, duration));
+    }
+    if (!IsMultiple(sample_period, control_period)) {
+      bad("sample_period", Fmt("expected a multiple of the control period %g s, got %g s",
+                               control_period, sample_period));
+    }
+  }
+  if (sample_period > duration) {
+    bad("sample_period", Fmt("expected at most the duration %g s, got %g s", duration,
+                             sample_period));
+  }
+  return errors;
+}
+
+namespace {
+
+// Dormand-Prince 5(4) tableau [DormandPrince1980], with Shampine's 4th-order dense output as in
+// Hairer's DOPRI5 (contd5).
+constexpr double c2 = 1.0 / 5, c3 = 3.0 / 10, c4 = 4.0 / 5, c5 = 8.0 / 9;
+constexpr double a21 = 1.0 / 5;
+constexpr double a31 = 3.0 / 40, a32 = 9.0 / 40;
+constexpr double a41 = 44.0 / 45, a42 = -56.0 / 15, a43 = 32.0 / 9;
+constexpr double a51 = 19372.0 / 6561, a52 = -25360.0 / 2187, a53 = 64448.0 / 6561,
+                 a54 = -212.0 / 729;
+constexpr double a61 = 9017.0 / 3168, a62 = -355.0 / 33, a63 = 46732.0 / 5247, a64 = 49.0 / 176,
+                 a65 = -5103.0 / 18656;
+constexpr double a71 = 35.0 / 384, a73 = 500.0 / 1113, a74 = 125.0 / 192, a75 = -2187.0 / 6784,
+                 a76 = 11.0 / 84;
+constexpr double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920, e5 = -17253.0 / 339200,
+                 e6 = 22.0 / 525, e7 = -1.0 / 40;
+constexpr double d1 = -12715105075.0 / 11282082432, d3 = 87487479700.0 / 32700410799,
+                 d4 = -10690763975.0 / 1880347072, d5 = 701980252875.0 / 199316789632,
+                 d6 = -1453857185.0 / 822651844, d7 = 69997945.0 / 29380423;
+
+/// Dense output of one accepted step: x(t0 + theta h).
+struct DenseStep {
+  double t0 = 0.0, h = 0.0;
+  State r1, r2, r3, r4, r5;
+  [[nodiscard]] State At(double t) const {
+    const double th = (t - t0) / h, th1 = 1.0 - th;
+    return r1 + th * (r2 + th1 * (r3 + th * (r4 + th1 * r5)));
+  }
+};
+
+/// Outcome of a callback or an integration: keep going, or stop with a status.
+struct Verdict {
+  SimulationStatus status = SimulationStatus::kCompleted;
+  std::string message;
+  double t = 0.0;  ///< When it stopped.
+  [[nodiscard]] bool stop() const { return status != SimulationStatus::kCompleted; }
+};
+
+/// Integrates x' = f(t, x) from t0 to t1 adaptively. `f0` holds f(t0, x) on entry and
+/// f(t1, x(t1)) on exit (FSAL); `h` carries the step size between calls. `on_step(dense, x_new)`
+/// runs after every accepted step and may stop the integration.
+template <typename F, typename OnStep>
+Verdict Dopri5(F&& f, double t0, double t1, State* x, State* f0, double* h,
+               const SimulationOptions& o, SimulationResult* res, OnStep&& on_step) {
+  const int n = static_cast<int>(x->size());
+  State k2 = State::Zero(n), k3 = k2, k4 = k2, k5 = k2, k6 = k2, k7 = k2, y = k2, x_new = k2,
+        err = k2;
+  DenseStep dense;
+  State& k1 = *f0;
+  double t = t0;
+  bool last_rejected = false;
+  while (t < t1) {
+    if (res->steps + res->rejected_steps >= o.max_steps) {
+      return {SimulationStatus::kMaxSteps, Fmt("step budget exhausted at t = %.6g s", t), t};
+    }
+    double hs = std::min({*h, o.max_step, t1 - t});
+    const bool hits_end = hs >= t1 - t;
+    if (!(hs > 1e-12 * std::max(1.0, std::abs(t)))) {
+      return {SimulationStatus::kStepSizeUnderflow,
+              Fmt("step size %.3g s underflowed at t = %.6g s", hs, t), t};
+    }
+    y = *x + hs * a21 * k1;
+    f(t + c2 * hs, y, &k2);
+    y = *x + hs * (a31 * k1 + a32 * k2);
+    f(t + c3 * hs, y, &k3);
+    y = *x + hs * (a41 * k1 + a42 * k2 + a43 * k3);
+    f(t + c4 * hs, y, &k4);
+    y = *x + hs * (a51 * k1 + a52 * k2 + a53 * k3 + a54 * k4);
+    f(t + c5 * hs, y, &k5);
+    y = *x + hs * (a61 * k1 + a62 * k2 + a63 * k3 + a64 * k4 + a65 * k5);
+    const double t_new = hits_end ? t1 : t + hs;
+    f(t_new, y, &k6);
+    x_new = *x + hs * (a71 * k1 + a73 * k3 + a74 * k4 + a75 * k5 + a76 * k6);
+    f(t_new, x_new, &k7);
+    res->rhs_evaluations += 6;
+    err = hs * (e1 * k1 + e3 * k3 + e4 * k4 + e5 * k5 + e6 * k6 + e7 * k7);
+    double sum = 0.0;
+    for (int i = 0; i < n; ++i) {
+      const double sc = o.atol + o.rtol * std::max(std::abs((*x)[i]), std::abs(x_new[i]));
+      const double r = err[i] / sc;
+      sum += r * r;
+    }
+    const double e = std::sqrt(sum / n);
+    if (!std::isfinite(e)) {
+      // A non-finite trial: shrink hard; if the state itself is non-finite, stop.
+      if (!x->allFinite() || !k1.allFinite()) {
+        return {SimulationStatus::kNonFinite, Fmt("non-finite state at t = %.6g s", t), t};
+      }
+      *h = hs * 0.1;
+      ++res->rejected_steps;
+      last_rejected = true;
+      continue;
+    }
+    double factor = 0.9 * std::pow(std::max(e, 1e-10), -0.2);
+    factor = std::clamp(factor, 0.2, 5.0);
+    if (e <= 1.0) {
+      dense.t0 = t;
+      dense.h = hs;
+      dense.r1 = *x;
+      dense.r2 = x_new - *x;
+      dense.r3 = hs * k1 - dense.r2;
+      dense.r4 = dense.r2 - hs * k7 - dense.r3;
+      dense.r5 = hs * (d1 * k1 + d3 * k3 + d4 * k4 + d5 * k5 + d6 * k6 + d7 * k7);
+      *x = x_new;
+      k1 = k7;
+      t = t_new;
+      ++res->steps;
+      if (last_rejected) factor = std::min(factor, 1.0);
+      last_rejected = false;
+      *h = hs * factor;
+      Verdict v = on_step(dense, *x);
+      if (v.stop()) return v;
+    } else {
+      ++res->rejected_steps;
+      last_rejected = true;
+      *h = hs * std::min(factor, 1.0);
+    }
+  }
+  return {};
+}
+
+/// Runs the checks that stop a run; `t` and plant state from `x`.
+Verdict CheckState(const ClosedLoop& loop, double t, const State& x,
+                   const SimulationOptions& o) {
+  if (!x.allFinite()) {
+    return {SimulationStatus::kNonFinite, Fmt("non-finite state at t = %.6g s", t), t};
+  }
+  const Eigen::Vector3d q = x.segment<3>(6);
+  const double tilt = Tilt(q);
+  if (tilt > o.tilt_limit || std::abs(q[0]) > o.tilt_limit || std::abs(q[1]) > o.tilt_limit) {
+    return {SimulationStatus::kTiltLimit,
+            Fmt("tilt %.2f deg (phi %.2f deg) exceeded the limit at t = %.6g s",
+                tilt * 180.0 / std::numbers::pi, q[0] * 180.0 / std::numbers::pi, t),
+            t};
+  }
+  const double e = (x.segment<3>(0) - loop.scenario().reference.Sample(t).p).norm();
+  if (e > o.position_error_limit) {
+    return {SimulationStatus::kPositionErrorLimit,
+            Fmt("position error %.4g m exceeded the limit %.4g m at t = %.6g s", e,
+                o.position_error_limit, t),
+            t};
+  }
+  return {};
+}
+
+NoiseSample NoiseAt(const scenario::MeasurementNoise& noise, std::int64_t k) {
+  NoiseSample n;
+  if (noise.enabled()) noise.Sample(static_cast<std::uint64_t>(k), &n.q, &n.q_dot);
+  return n;
+}
+
+void Finish(const Verdict& v, double t, SimulationResult* res) {
+  res->status = v.status;
+  res->t_end = t;
+  res->message = v.stop() ? v.message : Fmt("completed at t = %.6g s", t);
+}
+
+SimulationResult ContinuousRk4(const ClosedLoop& loop, const SimulationOptions& o,
+                               SampleObserver* obs) {
+  SimulationResult res;
+  const double h = o.step;
+  const std::int64_t steps = Ratio(o.duration, h);
+  const std::int64_t per_sample = Ratio(o.sample_period, h);
+  const std::int64_t per_noise = Ratio(o.noise_period, h);
+  const bool noisy = loop.scenario().noise.enabled();
+  const int n = loop.size();
+  State x = loop.InitialState(), k1(n), k2(n), k3(n), k4(n), y(n);
+  NoiseSample noise;
+  Sample sample;
+  for (std::int64_t i = 0; i < steps; ++i) {
+    const double t = static_cast<double>(i) * h;
+    if (Verdict v = CheckState(loop, t, x, o); v.stop()) {
+      Finish(v, t, &res);
+      return res;
+    }
+    if (res.steps >= o.max_steps) {
+      Finish({SimulationStatus::kMaxSteps, Fmt("step budget exhausted at t = %.6g s", t), t}, t,
+             &res);
+      return res;
+    }
+    if (noisy && i % per_noise == 0) noise = NoiseAt(loop.scenario().noise, i / per_noise);
+    const bool record = obs != nullptr && i % per_sample == 0;
+    loop.Derivative(t, x, noise, &k1, record ? &sample : nullptr);
+    if (record) obs->OnSample(i / per_sample, sample);
+    y = x + (0.5 * h) * k1;
+    loop.Derivative(t + 0.5 * h, y, noise, &k2, nullptr);
+    y = x + (0.5 * h) * k2;
+    loop.Derivative(t + 0.5 * h, y, noise, &k3, nullptr);
+    y = x + h * k3;
+    loop.Derivative(t + h, y, noise, &k4, nullptr);
+    x += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    res.rhs_evaluations += 4;
+    ++res.steps;
+  }
+  const double t_end = static_cast<double>(steps) * h;
+  Verdict v = CheckState(loop, t_end, x, o);
+  if (!v.stop() && obs != nullptr && steps % per_sample == 0) {
+    if (noisy && steps % per_noise == 0) noise = NoiseAt(loop.scenario().noise, steps / per_noise);
+    loop.Derivative(t_end, x, noise, &k1, &sample);
+    obs->OnSample(steps / per_sample, sample);
+  }
+  Finish(v, t_end, &res);
+  return res;
+}
+
+SimulationResult ContinuousDopri5(const ClosedLoop& loop, const SimulationOptions& o,
+                                  SampleObserver* obs) {
+  SimulationResult res;
+  const bool noisy = loop.scenario().noise.enabled();
+  const double T = o.duration, ts = o.sample_period;
+  const double eps_t = 1e-9 * std::min(ts, o.step);
+  const std::int64_t segments = noisy ? static_cast<std::int64_t>(std::ceil(T / o.noise_period - 1e-9)) : 1;
+  const int n = loop.size();
+  State x = loop.InitialState(), f0(n), scratch(n), scratch_dot(n);
+  NoiseSample noise;
+  Sample sample;
+  std::int64_t next_k = 0;  // next sample index
+  double h = o.step;
+  auto sample_time = [&](std::int64_t k) { return static_cast<double>(k) * ts; };
+  for (std::int64_t s = 0; s < segments; ++s) {
+    const double t0 = noisy ? static_cast<double>(s) * o.noise_period : 0.0;
+    const double t1 = noisy ? std::min(T, static_cast<double>(s + 1) * o.noise_period) : T;
+    if (Verdict v = CheckState(loop, t0, x, o); v.stop()) {
+      Finish(v, t0, &res);
+      return res;
+    }
+    if (noisy) noise = NoiseAt(loop.scenario().noise, s);
+    const bool record = obs != nullptr && std::abs(sample_time(next_k) - t0) <= eps_t;
+    loop.Derivative(t0, x, noise, &f0, record ? &sample : nullptr);
+    ++res.rhs_evaluations;
+    if (record) obs->OnSample(next_k++, sample);
+    auto on_step = [&](const DenseStep& dense, const State& x_new) -> Verdict {
+      const double t_new = dense.t0 + dense.h;
+      if (Verdict v = CheckState(loop, t_new, x_new, o); v.stop()) return v;
+      if (obs == nullptr) return {};
+      // Samples strictly inside this step, and at its end unless that is the segment's end
+      // (those are taken at the next segment's start, with its noise).
+      while (true) {
+        const double tk = sample_time(next_k);
+        if (tk > t_new + eps_t || std::abs(tk - t1) <= eps_t) break;
+        scratch = dense.At(tk);
+        loop.Derivative(tk, scratch, noise, &scratch_dot, &sample);
+        ++res.rhs_evaluations;
+        obs->OnSample(next_k++, sample);
+      }
+      return {};
+    };
+    Verdict v = Dopri5([&](double t, const State& xx, State* dx) { loop.Derivative(t, xx, noise, dx, nullptr); },
+                       t0, t1, &x, &f0, &h, o, &res, on_step);
+    if (v.stop()) {
+      Finish(v, v.t, &res);
+      return res;
+    }
+  }
+  Verdict v = CheckState(loop, T, x, o);
+  if (!v.stop() && obs != nullptr && std::abs(sample_time(next_k) - T) <= eps_t) {
+    loop.Derivative(T, x, noise, &f0, &sample);
+    obs->OnSample(next_k++, sample);
+  }
+  Finish(v, T, &res);
+  return res;
+}
+
+
+SimulationResult Sampled(const ClosedLoop& loop, const SimulationOptions& o,
+                         SampleObserver* obs) {
+  SimulationResult res;
+  const double Tc = o.control_period;
+  const std::int64_t periods = Ratio(o.duration, Tc);
+  const std::int64_t per_sample = Ratio(o.sample_period, Tc);
+  const int n = loop.size(), nz = loop.controller().state_size();
+  const bool noisy = loop.scenario().noise.enabled();
+  State x = loop.InitialState(), k1(n), k2(n), k3(n), k4(n), y(n), f0(n);
+  k1.setZero(); k2.setZero(); k3.setZero(); k4.setZero(); f0.setZero();
+  control::ControlOutput u;
+  control::ControllerState z_dot(nz);
+  Sample sample;
+  // RK4 substeps of at most `step` inside each control period.
+  const std::int64_t substeps =
+      std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(Tc / o.step - 1e-9)));
+  const double hs = Tc / static_cast<double>(substeps);
+  double h = o.step;
+  auto plant = [&](double t, const State& xx, State* dx) { loop.PlantDerivative(t, xx, u, dx); };
+  for (std::int64_t k = 0; k < periods; ++k) {
+    const double t = static_cast<double>(k) * Tc;
+    if (Verdict v = CheckState(loop, t, x, o); v.stop()) {
+      Finish(v, t, &res);
+      return res;
+    }
+    // Zero-order hold: one controller evaluation per period, noise drawn per period.
+    const NoiseSample noise = noisy ? NoiseAt(loop.scenario().noise, k) : NoiseSample{};
+    const bool record = obs != nullptr && k % per_sample == 0;
+    loop.EvaluateController(t, x, noise, &u, &z_dot, record ? &sample : nullptr);
+    if (record) obs->OnSample(k / per_sample, sample);
+    // The plant's controller entries have zero derivative inside a period.
+    if (o.integrator == IntegratorType::kRk4) {
+      for (std::int64_t i = 0; i < substeps; ++i) {
+        const double ti = t + static_cast<double>(i) * hs;
+        plant(ti, x, &k1);
+        y = x + (0.5 * hs) * k1;
+        plant(ti + 0.5 * hs, y, &k2);
+        y = x + (0.5 * hs) * k2;
+        plant(ti + 0.5 * hs, y, &k3);
+        y = x + hs * k3;
+        plant(ti + hs, y, &k4);
+        x += (hs / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+        res.rhs_evaluations += 4;
+        ++res.steps;
+      }
+    } else {
+      plant(t, x, &f0);
+      ++res.rhs_evaluations;
+      auto on_step = [&](const DenseStep& dense, const State& x_new) {
+        return CheckState(loop, dense.t0 + dense.h, x_new, o);
+      };
+      Verdict v = Dopri5(plant, t, t + Tc, &x, &f0, &h, o, &res, on_step);
+      if (v.stop()) {
+        Finish(v, v.t, &res);
+        return res;
+      }
+    }
+    // The controller's internal state advances once per period (forward Euler, as an
+    // autopilot's discrete update would).
+    x.tail(nz) += Tc * z_dot;
+  }
+  const double t_end = static_cast<double>(periods) * Tc;
+  Verdict v = CheckState(loop, t_end, x, o);
+  if (!v.stop() && obs != nullptr && periods % per_sample == 0) {
+    const NoiseSample noise = noisy ? NoiseAt(loop.scenario().noise, periods) : NoiseSample{};
+    loop.EvaluateController(t_end, x, noise, &u, &z_dot, &sample);
+    obs->OnSample(periods / per_sample, sample);
+  }
+  Finish(v, t_end, &res);
+  return res;
+}
+
+}  // namespace
+
+SimulationResult Simulate(const ClosedLoop& loop, const SimulationOptions& options,
+                          SampleObserver* observer) {
+  QUADTUNE_DEMAND(options.Validate().empty());
+  if (options.loop == LoopType::kSampled) return Sampled(loop, options, observer);
+  if (options.integrator == IntegratorType::kRk4) return ContinuousRk4(loop, options, observer);
+  return ContinuousDopri5(loop, options, observer);
+}
+
+}  // namespace quadtune::sim

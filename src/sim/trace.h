@@ -1,0 +1,47 @@
+// Trace: the samples of a run decimated to a trace period, and its CSV form (SI units, one
+// column per signal, a header row).
+#pragma once
+
+#include <cstdint>
+#include <ostream>
+#include <vector>
+
+#include "model/airframe.h"
+#include "sim/simulate.h"
+
+namespace quadtune::sim {
+
+/// Keeps every `decimation`-th sample.
+class TraceRecorder final : public SampleObserver {
+ public:
+  explicit TraceRecorder(std::int64_t decimation) : decimation_(decimation) {}
+  void OnSample(std::int64_t k, const Sample& sample) override {
+    if (k % decimation_ == 0) samples_.push_back(sample);
+  }
+  [[nodiscard]] const std::vector<Sample>& samples() const { return samples_; }
+
+ private:
+  std::int64_t decimation_;
+  std::vector<Sample> samples_;
+};
+
+/// Forwards each sample to several observers, in order.
+class ObserverList final : public SampleObserver {
+ public:
+  explicit ObserverList(std::vector<SampleObserver*> observers) : observers_(std::move(observers)) {}
+  void OnSample(std::int64_t k, const Sample& sample) override {
+    for (SampleObserver* o : observers_) o->OnSample(k, sample);
+  }
+
+ private:
+  std::vector<SampleObserver*> observers_;
+};
+
+/// Header of trace.csv; the names carry their units.
+[[nodiscard]] std::vector<std::string> TraceColumns();
+
+/// Writes the CSV (header + one row per sample); `airframe` gives the rotor speeds.
+void WriteTraceCsv(const std::vector<Sample>& samples, const model::Airframe& airframe,
+                   std::ostream& out);
+
+}  // namespace quadtune::sim
