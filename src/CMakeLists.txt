@@ -1,6 +1,6 @@
-add_subdirectory(common)
-add_subdirectory(model)
-add_subdirectory(scenario)
-add_subdirectory(control)
-add_subdirectory(sim)
-add_subdirectory(cost)
+# One static library per module, in dependency order (see README "Layout").
+foreach(module common model scenario control sim cost certify tune problem report cli)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()
