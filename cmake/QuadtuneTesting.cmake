@@ -10,8 +10,12 @@ function(quadtune_add_test name)
   if(NOT ARG_LABELS)
     set(ARG_LABELS unit)
   endif()
+  set(env "QUADTUNE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  if(TARGET quadtune)
+    list(APPEND env "QUADTUNE_BIN=$<TARGET_FILE:quadtune>")
+  endif()
   gtest_discover_tests(${name}
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-    PROPERTIES LABELS "${ARG_LABELS}" ENVIRONMENT "QUADTUNE_BIN=$<TARGET_FILE:quadtune>"
+    PROPERTIES LABELS "${ARG_LABELS}" ENVIRONMENT "${env}"
     DISCOVERY_TIMEOUT 60)
 endfunction()
