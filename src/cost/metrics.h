@@ -19,6 +19,7 @@ struct MetricsOptions {
   double t_ss = 0.0;               ///< Start of the steady-state window [s], in [0, duration).
   double settling_band = 0.01;     ///< Attitude settling band on ||q - q_d|| [rad], > 0.
   bool keep_steady_errors = false; ///< Keep e_p samples of the window (Ceres residuals).
+  bool operator==(const MetricsOptions&) const = default;
 };
 
 struct Metrics {

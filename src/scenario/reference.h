@@ -56,7 +56,8 @@ class Reference {
   /// How it was specified ("setpoint", "circle", "lissajous", "sinusoids", "ha_park_2022").
   [[nodiscard]] const std::string& kind() const { return kind_; }
 
-  bool operator==(const Reference&) const = default;
+  /// Equal signals (how they were specified, `kind`, does not matter).
+  bool operator==(const Reference& o) const { return p_ == o.p_ && psi_ == o.psi_; }
 
  private:
   std::array<SinusoidSignal, 3> p_{};

@@ -15,16 +15,15 @@
 namespace quadtune::scenario {
 
 /// Gaussian noise on the measured q and q' (Section 4 of [HaPark2022]: mean 0, variance 0.001),
-/// drawn once per `period` and held (zero-order hold). Counter-based, so sample k of a seed is
+/// drawn once per hold period (SimulationOptions) and held (zero-order hold). Counter-based, so sample k of a seed is
 /// the same number whatever the integrator or thread.
 struct MeasurementNoise {
   double q_variance = 0.0;      ///< Variance of each component of the q noise [rad^2], >= 0.
   double q_dot_variance = 0.0;  ///< Variance of each component of the q' noise [rad^2/s^2], >= 0.
   std::uint64_t seed = 0;       ///< Stream seed.
-  double period = 1e-3;         ///< Hold period [s], > 0.
 
   [[nodiscard]] bool enabled() const { return q_variance > 0.0 || q_dot_variance > 0.0; }
-  /// Noise held over sample k = [k period, (k+1) period).
+  /// Noise held over hold period number k.
   void Sample(std::uint64_t k, Eigen::Vector3d* n_q, Eigen::Vector3d* n_q_dot) const {
     const double sq = std::sqrt(q_variance), sqd = std::sqrt(q_dot_variance);
     for (int i = 0; i < 3; ++i) {

@@ -37,6 +37,8 @@ struct SimulationOptions {
 
   /// Every inconsistent field, named under `prefix`.
   [[nodiscard]] std::vector<ValidationError> Validate(const std::string& prefix = "") const;
+
+  bool operator==(const SimulationOptions&) const = default;
 };
 
 enum class SimulationStatus {

@@ -12,7 +12,7 @@ model::Airframe PaperAirframe() {
   a.g = 9.8;
   a.l = 0.315;
   a.b = 5e-5;
-  a.c = 4e-8;
+  a.c = 4.002e-8;
   a.w_max = 900.0;
   return a;
 }

@@ -1,0 +1,10 @@
+add_library(quadtune_cli STATIC cli.cc simulate_command.cc check_command.cc)
+add_library(quadtune::cli ALIAS quadtune_cli)
+target_link_libraries(quadtune_cli PUBLIC quadtune::problem quadtune::report PRIVATE CLI11::CLI11)
+if(TARGET quadtune::certify)
+  target_link_libraries(quadtune_cli PUBLIC quadtune::certify)
+endif()
+
+add_executable(quadtune main.cc)
+target_link_libraries(quadtune PRIVATE quadtune::cli)
+install(TARGETS quadtune)

@@ -1,0 +1,32 @@
+// Internal to cli/: each subcommand registers itself on the app and sets `action`, run after
+// parsing. Actions return an exit code and throw InputError for bad input.
+#pragma once
+
+#include <functional>
+#include <ostream>
+#include <string>
+
+#include "cli/cli.h"
+#include "problem/problem.h"
+
+namespace CLI {
+class App;
+}
+
+namespace quadtune::cli {
+
+struct Context {
+  std::ostream& out;
+  std::ostream& err;
+  std::function<int()> action;
+  std::string command_line;  ///< The exact command, for reports.
+};
+
+void AddSimulateCommand(CLI::App& app, Context& ctx);
+void AddCheckCommand(CLI::App& app, Context& ctx);
+
+/// Loads the problem and, if `gains_file` is not empty, replaces its controller by the file's.
+problem::Problem LoadProblemWithGains(const std::string& problem_file,
+                                      const std::string& gains_file);
+
+}  // namespace quadtune::cli

@@ -1,0 +1,489 @@
+// Strict loader of problem and gains files (schema_version 1). See README "Problem files".
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <set>
+#include <sstream>
+
+#include "problem/problem.h"
+#include "problem/yaml_reader.h"
+
+namespace quadtune::problem {
+
+using internal::YamlReader;
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+std::string Index(const std::string& path, std::size_t i) {
+  return path + "[" + std::to_string(i) + "]";
+}
+
+void ReadGains(YamlReader& r, const YAML::Node& n, const std::string& path,
+               control::DobDscGains* g) {
+  if (!r.ExpectMap(n, path,
+                   {"K1", "K2", "K3", "L1", "L2", "Gamma_p", "Gamma1", "Gamma2", "eps2"},
+                   {"K1", "K2", "K3", "L1", "L2", "Gamma_p", "Gamma1", "Gamma2", "eps2"})) {
+    return;
+  }
+  r.ReadVector<3>(n, path, "K1", &g->K1);
+  r.ReadVector<3>(n, path, "K2", &g->K2);
+  r.ReadVector<3>(n, path, "K3", &g->K3);
+  r.ReadVector<3>(n, path, "L1", &g->L1);
+  r.ReadVector<3>(n, path, "L2", &g->L2);
+  r.ReadVector<3>(n, path, "Gamma_p", &g->Gamma_p);
+  r.ReadVector<2>(n, path, "Gamma1", &g->Gamma1);
+  r.ReadVector<3>(n, path, "Gamma2", &g->Gamma2);
+  r.ReadDouble(n, path, "eps2", &g->eps2);
+  r.AddLocated(g->Validate(path + "."));
+}
+
+void ReadController(YamlReader& r, const YAML::Node& n, const std::string& path,
+                    ControllerSpec* c) {
+  if (!r.ExpectMap(n, path, {"type", "gains"}, {"type", "gains"})) return;
+  if (r.ReadString(n, path, "type", &c->type) && c->type != "dob_dsc") {
+    r.Error(n["type"], path + ".type",
+            "unknown controller '" + c->type + "'; valid choices are: dob_dsc");
+    return;
+  }
+  if (r.Has(n, "gains")) ReadGains(r, n["gains"], path + ".gains", &c->dob_dsc);
+}
+
+void ReadAirframe(YamlReader& r, const YAML::Node& n, const std::string& path,
+                  model::Airframe* a) {
+  static constexpr std::initializer_list<const char*> kKeys = {
+      "mass", "inertia", "gravity", "arm_length", "lift_coefficient", "drag_coefficient",
+      "rotor_speed_max"};
+  if (!r.ExpectMap(n, path, kKeys, kKeys)) return;
+  bool ok = r.ReadDouble(n, path, "mass", &a->m);
+  ok = r.ReadVector<3>(n, path, "inertia", &a->J) && ok;
+  ok = r.ReadDouble(n, path, "gravity", &a->g) && ok;
+  ok = r.ReadDouble(n, path, "arm_length", &a->l) && ok;
+  ok = r.ReadDouble(n, path, "lift_coefficient", &a->b) && ok;
+  ok = r.ReadDouble(n, path, "drag_coefficient", &a->c) && ok;
+  ok = r.ReadDouble(n, path, "rotor_speed_max", &a->w_max) && ok;
+  if (ok) r.AddLocated(a->Validate(path + "."));
+}
+
+void ReadSimulation(YamlReader& r, const YAML::Node& n, const std::string& path,
+                    sim::SimulationOptions* o) {
+  if (!r.ExpectMap(n, path,
+                   {"duration", "loop", "integrator", "step", "rtol", "atol", "max_step",
+                    "control_rate_hz", "sample_period", "noise_period", "tilt_limit_deg",
+                    "position_error_limit", "max_steps"},
+                   {"duration"})) {
+    return;
+  }
+  r.ReadDouble(n, path, "duration", &o->duration);
+  std::string s;
+  if (r.ReadString(n, path, "loop", &s)) {
+    if (s == "continuous") {
+      o->loop = sim::LoopType::kContinuous;
+    } else if (s == "sampled") {
+      o->loop = sim::LoopType::kSampled;
+    } else {
+      r.Error(n["loop"], path + ".loop", "expected 'continuous' or 'sampled', got '" + s + "'");
+    }
+  }
+  if (r.ReadString(n, path, "integrator", &s)) {
+    if (s == "rk4") {
+      o->integrator = sim::IntegratorType::kRk4;
+    } else if (s == "dopri5") {
+      o->integrator = sim::IntegratorType::kDopri5;
+    } else {
+      r.Error(n["integrator"], path + ".integrator",
+              "expected 'rk4' or 'dopri5', got '" + s + "'");
+    }
+  }
+  r.ReadDouble(n, path, "step", &o->step);
+  r.ReadDouble(n, path, "rtol", &o->rtol);
+  r.ReadDouble(n, path, "atol", &o->atol);
+  r.ReadDouble(n, path, "max_step", &o->max_step);
+  double rate = 0.0;
+  if (r.ReadDouble(n, path, "control_rate_hz", &rate)) {
+    if (rate > 0.0) {
+      o->control_period = 1.0 / rate;
+    } else {
+      r.Error(n["control_rate_hz"], path + ".control_rate_hz", "expected a rate > 0 Hz");
+    }
+  }
+  r.ReadDouble(n, path, "sample_period", &o->sample_period);
+  r.ReadDouble(n, path, "noise_period", &o->noise_period);
+  double tilt_deg = 0.0;
+  if (r.ReadDouble(n, path, "tilt_limit_deg", &tilt_deg)) o->tilt_limit = tilt_deg * kPi / 180.0;
+  r.ReadDouble(n, path, "position_error_limit", &o->position_error_limit);
+  long long max_steps = 0;
+  if (r.ReadInt(n, path, "max_steps", &max_steps)) o->max_steps = max_steps;
+  r.AddLocated(o->Validate(path + "."));
+}
+
+/// One sinusoid term: amplitude (or torque_amplitude [N m] / J_axis when `J` is given),
+/// omega [rad/s] or omega_over_pi or frequency_hz, phase [rad] or phase_deg.
+bool ReadTerm(YamlReader& r, const YAML::Node& n, const std::string& path, const double* J,
+              scenario::SinusoidTerm* t, bool with_axis, int* axis) {
+  std::initializer_list<const char*> keys_axis = {"axis",  "amplitude", "torque_amplitude",
+                                                  "omega", "omega_over_pi", "frequency_hz",
+                                                  "phase", "phase_deg"};
+  std::initializer_list<const char*> keys = {"amplitude", "torque_amplitude", "omega",
+                                             "omega_over_pi", "frequency_hz", "phase",
+                                             "phase_deg"};
+  if (!r.ExpectMap(n, path, with_axis ? keys_axis : keys, {})) return false;
+  bool ok = true;
+  if (with_axis) {
+    std::string a;
+    if (!r.ReadString(n, path, "axis", &a)) {
+      r.Error(n, path + ".axis", "missing required key (x, y or z)");
+      ok = false;
+    } else if (a == "x" || a == "y" || a == "z") {
+      *axis = a[0] - 'x';
+    } else {
+      r.Error(n["axis"], path + ".axis", "expected x, y or z, got '" + a + "'");
+      ok = false;
+    }
+  }
+  const int n_amp = r.Has(n, "amplitude") + r.Has(n, "torque_amplitude");
+  if (n_amp != 1) {
+    r.Error(n, path, J ? "expected exactly one of amplitude [rad/s^2], torque_amplitude [N m]"
+                       : "expected amplitude");
+    ok = false;
+  } else if (r.Has(n, "torque_amplitude")) {
+    if (J == nullptr) {
+      r.Error(n["torque_amplitude"], path + ".torque_amplitude",
+              "torque_amplitude is only valid in torque_disturbance");
+      ok = false;
+    } else {
+      double tau = 0.0;
+      if (r.ReadDouble(n, path, "torque_amplitude", &tau) && ok) t->amplitude = tau / J[*axis];
+    }
+  } else {
+    ok = r.ReadDouble(n, path, "amplitude", &t->amplitude) && ok;
+  }
+  const int n_w = r.Has(n, "omega") + r.Has(n, "omega_over_pi") + r.Has(n, "frequency_hz");
+  if (n_w != 1) {
+    r.Error(n, path, "expected exactly one of omega [rad/s], omega_over_pi, frequency_hz");
+    ok = false;
+  } else {
+    double v = 0.0;
+    if (r.ReadDouble(n, path, "omega", &v)) t->omega = v;
+    if (r.ReadDouble(n, path, "omega_over_pi", &v)) t->omega = v * kPi;
+    if (r.ReadDouble(n, path, "frequency_hz", &v)) t->omega = 2.0 * kPi * v;
+    if (t->omega < 0.0) {
+      r.ErrorAt(path, "expected a frequency >= 0");
+      ok = false;
+    }
+  }
+  if (r.Has(n, "phase") && r.Has(n, "phase_deg")) {
+    r.Error(n, path, "expected at most one of phase [rad], phase_deg");
+    ok = false;
+  } else {
+    double v = 0.0;
+    if (r.ReadDouble(n, path, "phase", &v)) t->phase = v;
+    if (r.ReadDouble(n, path, "phase_deg", &v)) t->phase = v * kPi / 180.0;
+  }
+  return ok;
+}
+
+void ReadSignal(YamlReader& r, const YAML::Node& n, const std::string& path,
+                scenario::SinusoidSignal* s) {
+  if (!r.ExpectMap(n, path, {"offset", "terms"}, {})) return;
+  r.ReadDouble(n, path, "offset", &s->offset);
+  if (!r.Has(n, "terms")) return;
+  const YAML::Node terms = n["terms"];
+  if (!terms.IsSequence()) {
+    r.Error(terms, path + ".terms", "expected a list of {amplitude, omega, phase}");
+    return;
+  }
+  for (std::size_t i = 0; i < terms.size(); ++i) {
+    scenario::SinusoidTerm t;
+    if (ReadTerm(r, terms[i], Index(path + ".terms", i), nullptr, &t, false, nullptr)) {
+      s->terms.push_back(t);
+    }
+  }
+}
+
+void ReadReference(YamlReader& r, const YAML::Node& n, const std::string& path,
+                   scenario::Reference* ref) {
+  if (!n.IsMap()) {
+    r.Error(n, path, "expected a mapping with a 'type'");
+    return;
+  }
+  std::string type;
+  if (!r.ReadString(n, path, "type", &type)) {
+    r.Error(n, path + ".type",
+            "missing required key; valid choices are: setpoint, circle, lissajous, sinusoids, "
+            "ha_park_2022");
+    return;
+  }
+  Eigen::Vector3d center = Eigen::Vector3d::Zero(), amplitude = center, omega = center,
+                  phase = center;
+  double yaw = 0.0, radius = 0.0, w = 0.0;
+  if (type == "setpoint") {
+    if (!r.ExpectMap(n, path, {"type", "position", "yaw"}, {"position", "yaw"})) return;
+    bool ok = r.ReadVector<3>(n, path, "position", &center);
+    ok = r.ReadDouble(n, path, "yaw", &yaw) && ok;
+    if (ok) *ref = scenario::Reference::Setpoint(center, yaw);
+  } else if (type == "circle") {
+    if (!r.ExpectMap(n, path, {"type", "center", "radius", "omega", "yaw"},
+                     {"center", "radius", "omega", "yaw"})) {
+      return;
+    }
+    bool ok = r.ReadVector<3>(n, path, "center", &center);
+    ok = r.ReadDouble(n, path, "radius", &radius) && ok;
+    ok = r.ReadDouble(n, path, "omega", &w) && ok;
+    ok = r.ReadDouble(n, path, "yaw", &yaw) && ok;
+    if (ok && radius <= 0.0) r.ErrorAt(path + ".radius", "expected a radius > 0");
+    if (ok) *ref = scenario::Reference::Circle(center, radius, w, yaw);
+  } else if (type == "lissajous") {
+    if (!r.ExpectMap(n, path, {"type", "center", "amplitude", "omega", "phase_deg", "yaw"},
+                     {"center", "amplitude", "omega", "yaw"})) {
+      return;
+    }
+    bool ok = r.ReadVector<3>(n, path, "center", &center);
+    ok = r.ReadVector<3>(n, path, "amplitude", &amplitude) && ok;
+    ok = r.ReadVector<3>(n, path, "omega", &omega) && ok;
+    if (r.Has(n, "phase_deg")) ok = r.ReadVector<3>(n, path, "phase_deg", &phase) && ok;
+    ok = r.ReadDouble(n, path, "yaw", &yaw) && ok;
+    if (ok && (omega.array() < 0.0).any()) r.ErrorAt(path + ".omega", "expected omega >= 0");
+    if (ok) *ref = scenario::Reference::Lissajous(center, amplitude, omega, phase * kPi / 180.0, yaw);
+  } else if (type == "sinusoids") {
+    if (!r.ExpectMap(n, path, {"type", "x", "y", "z", "psi"}, {"x", "y", "z", "psi"})) return;
+    std::array<scenario::SinusoidSignal, 3> p;
+    scenario::SinusoidSignal psi;
+    ReadSignal(r, n["x"], path + ".x", &p[0]);
+    ReadSignal(r, n["y"], path + ".y", &p[1]);
+    ReadSignal(r, n["z"], path + ".z", &p[2]);
+    ReadSignal(r, n["psi"], path + ".psi", &psi);
+    *ref = scenario::Reference(p, psi, "sinusoids");
+  } else if (type == "ha_park_2022") {
+    if (!r.ExpectMap(n, path, {"type"}, {})) return;
+    *ref = scenario::Reference::HaPark2022();
+  } else {
+    r.Error(n["type"], path + ".type",
+            "unknown reference '" + type +
+                "'; valid choices are: setpoint, circle, lissajous, sinusoids, ha_park_2022");
+  }
+}
+
+void ReadDisturbance(YamlReader& r, const YAML::Node& n, const std::string& path, const double* J,
+                     scenario::Disturbance* d) {
+  if (n.IsNull()) {
+    r.Error(n, path, "expected a mapping ({} for none)");
+    return;
+  }
+  if (!r.ExpectMap(n, path, {"constant", "sinusoids", "steps"}, {})) return;
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  if (r.ReadVector<3>(n, path, "constant", &c)) {
+    for (int i = 0; i < 3; ++i) d->axes[i].offset = c[i];
+  }
+  if (r.Has(n, "sinusoids")) {
+    const YAML::Node list = n["sinusoids"];
+    if (!list.IsSequence()) {
+      r.Error(list, path + ".sinusoids", "expected a list of {axis, amplitude, omega, phase}");
+    } else {
+      for (std::size_t i = 0; i < list.size(); ++i) {
+        scenario::SinusoidTerm t;
+        int axis = 0;
+        if (ReadTerm(r, list[i], Index(path + ".sinusoids", i), J, &t, true, &axis)) {
+          d->axes[axis].terms.push_back(t);
+        }
+      }
+    }
+  }
+  if (r.Has(n, "steps")) {
+    const YAML::Node list = n["steps"];
+    if (!list.IsSequence()) {
+      r.Error(list, path + ".steps", "expected a list of {time, rise_time, value}");
+    } else {
+      for (std::size_t i = 0; i < list.size(); ++i) {
+        const std::string p = Index(path + ".steps", i);
+        if (!r.ExpectMap(list[i], p, {"time", "rise_time", "value"}, {"time", "value"})) continue;
+        scenario::StepTerm s;
+        bool ok = r.ReadDouble(list[i], p, "time", &s.time);
+        r.ReadDouble(list[i], p, "rise_time", &s.rise_time);
+        ok = r.ReadVector<3>(list[i], p, "value", &s.value) && ok;
+        if (s.rise_time < 0.0) r.ErrorAt(p + ".rise_time", "expected a rise time >= 0");
+        if (ok) d->steps.push_back(s);
+      }
+    }
+  }
+}
+
+void ReadScenario(YamlReader& r, const YAML::Node& n, const std::string& path,
+                  const model::Airframe& airframe, scenario::Scenario* s) {
+  if (!r.ExpectMap(n, path,
+                   {"name", "reference", "initial_state", "force_disturbance",
+                    "torque_disturbance", "noise", "mass_scale"},
+                   {"name", "reference", "initial_state", "force_disturbance",
+                    "torque_disturbance"})) {
+    return;
+  }
+  r.ReadString(n, path, "name", &s->name);
+  if (r.Has(n, "reference")) ReadReference(r, n["reference"], path + ".reference", &s->reference);
+  if (r.Has(n, "initial_state")) {
+    const std::string p = path + ".initial_state";
+    const YAML::Node is = n["initial_state"];
+    if (r.ExpectMap(is, p, {"p", "p_dot", "q_deg", "q", "q_dot"}, {"p", "p_dot", "q_dot"})) {
+      r.ReadVector<3>(is, p, "p", &s->initial.p);
+      r.ReadVector<3>(is, p, "p_dot", &s->initial.p_dot);
+      const int nq = r.Has(is, "q") + r.Has(is, "q_deg");
+      if (nq != 1) {
+        r.Error(is, p + ".q", "expected exactly one of q [rad], q_deg");
+      } else if (r.Has(is, "q")) {
+        r.ReadVector<3>(is, p, "q", &s->initial.q);
+      } else if (Eigen::Vector3d q; r.ReadVector<3>(is, p, "q_deg", &q)) {
+        s->initial.q = q * kPi / 180.0;
+      }
+      r.ReadVector<3>(is, p, "q_dot", &s->initial.q_dot);
+      if (std::abs(s->initial.q[0]) >= kPi / 2 || std::abs(s->initial.q[1]) >= kPi / 2) {
+        r.ErrorAt(p + ".q", "expected |phi|, |theta| < 90 degrees: (5) is singular there");
+      }
+    }
+  }
+  if (r.Has(n, "force_disturbance")) {
+    ReadDisturbance(r, n["force_disturbance"], path + ".force_disturbance", nullptr, &s->d);
+  }
+  if (r.Has(n, "torque_disturbance")) {
+    ReadDisturbance(r, n["torque_disturbance"], path + ".torque_disturbance", airframe.J.data(),
+                    &s->tau_d);
+  }
+  if (r.Has(n, "noise")) {
+    const std::string p = path + ".noise";
+    const YAML::Node no = n["noise"];
+    if (r.ExpectMap(no, p, {"q_variance", "q_dot_variance", "seed"},
+                    {"q_variance", "q_dot_variance", "seed"})) {
+      r.ReadDouble(no, p, "q_variance", &s->noise.q_variance);
+      r.ReadDouble(no, p, "q_dot_variance", &s->noise.q_dot_variance);
+      long long seed = 0;
+      if (r.ReadInt(no, p, "seed", &seed)) {
+        if (seed < 0) {
+          r.ErrorAt(p + ".seed", "expected an integer >= 0");
+        } else {
+          s->noise.seed = static_cast<std::uint64_t>(seed);
+        }
+      }
+      if (s->noise.q_variance < 0.0) r.ErrorAt(p + ".q_variance", "expected a variance >= 0");
+      if (s->noise.q_dot_variance < 0.0) {
+        r.ErrorAt(p + ".q_dot_variance", "expected a variance >= 0");
+      }
+    }
+  }
+  if (r.ReadDouble(n, path, "mass_scale", &s->mass_scale) && !(s->mass_scale > 0.0)) {
+    r.ErrorAt(path + ".mass_scale", "expected a mass scale > 0");
+  }
+}
+
+Problem Load(const std::string& text, const std::string& file_name) {
+  YamlReader r(file_name);
+  YAML::Node root;
+  Problem p;
+  p.source_file = file_name;
+  if (internal::ParseYaml(text, &r, &root) &&
+      r.ExpectMap(root, "",
+                  {"schema_version", "name", "description", "airframe", "controller",
+                   "simulation", "metrics", "output", "scenarios"},
+                  {"schema_version", "name", "airframe", "controller", "simulation", "metrics",
+                   "scenarios"})) {
+    long long version = 0;
+    if (r.ReadInt(root, "", "schema_version", &version) && version != kSchemaVersion) {
+      r.Error(root["schema_version"], "schema_version",
+              "unsupported schema version " + std::to_string(version) + "; this quadtune reads " +
+                  std::to_string(kSchemaVersion));
+    }
+    r.ReadString(root, "", "name", &p.name);
+    r.ReadString(root, "", "description", &p.description);
+    if (r.Has(root, "airframe")) ReadAirframe(r, root["airframe"], "airframe", &p.airframe);
+    if (r.Has(root, "controller")) {
+      ReadController(r, root["controller"], "controller", &p.controller);
+    }
+    if (r.Has(root, "simulation")) {
+      ReadSimulation(r, root["simulation"], "simulation", &p.simulation);
+    }
+    if (r.Has(root, "metrics")) {
+      const YAML::Node m = root["metrics"];
+      if (r.ExpectMap(m, "metrics", {"steady_state_from", "settling_band"},
+                      {"steady_state_from"})) {
+        r.ReadDouble(m, "metrics", "steady_state_from", &p.metrics.t_ss);
+        r.ReadDouble(m, "metrics", "settling_band", &p.metrics.settling_band);
+        if (!(p.metrics.t_ss >= 0.0 && p.metrics.t_ss < p.simulation.duration)) {
+          r.ErrorAt("metrics.steady_state_from",
+                    "expected a time in [0, simulation.duration = " +
+                        std::to_string(p.simulation.duration) + ") s, got " +
+                        std::to_string(p.metrics.t_ss));
+        }
+        if (!(p.metrics.settling_band > 0.0)) {
+          r.ErrorAt("metrics.settling_band", "expected a band > 0 rad");
+        }
+      }
+    }
+    if (r.Has(root, "output")) {
+      const YAML::Node o = root["output"];
+      if (r.ExpectMap(o, "output", {"trace_period"}, {})) {
+        r.ReadDouble(o, "output", "trace_period", &p.output.trace_period);
+      }
+    }
+    {
+      const double ratio = p.output.trace_period / p.simulation.sample_period;
+      if (!(ratio >= 1.0 - 1e-9 && std::abs(ratio - std::round(ratio)) <= 1e-9 * ratio)) {
+        r.ErrorAt("output.trace_period",
+                  "expected a multiple of simulation.sample_period = " +
+                      std::to_string(p.simulation.sample_period) + " s");
+      }
+    }
+    if (r.Has(root, "scenarios")) {
+      const YAML::Node list = root["scenarios"];
+      if (!list.IsSequence() || list.size() == 0) {
+        r.Error(list, "scenarios", "expected a non-empty list of scenarios");
+      } else {
+        std::set<std::string> names;
+        for (std::size_t i = 0; i < list.size(); ++i) {
+          scenario::Scenario s;
+          const std::string path = Index("scenarios", i);
+          ReadScenario(r, list[i], path, p.airframe, &s);
+          if (!names.insert(s.name).second) {
+            r.ErrorAt(path + ".name", "duplicate scenario name '" + s.name + "'");
+          }
+          p.scenarios.push_back(std::move(s));
+        }
+      }
+    }
+  }
+  ThrowIfAny(r.errors());
+  return p;
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open the file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+ControllerSpec LoadGains(const std::string& text, const std::string& file_name) {
+  YamlReader r(file_name);
+  YAML::Node root;
+  ControllerSpec c;
+  if (internal::ParseYaml(text, &r, &root) &&
+      r.ExpectMap(root, "", {"controller", "source"}, {"controller"})) {
+    ReadController(r, root["controller"], "controller", &c);
+  }
+  ThrowIfAny(r.errors());
+  return c;
+}
+
+}  // namespace
+
+Problem LoadProblemString(const std::string& text, const std::string& file_name) {
+  return Load(text, file_name);
+}
+
+Problem LoadProblemFile(const std::string& path) { return Load(ReadFile(path), path); }
+
+ControllerSpec LoadGainsString(const std::string& text, const std::string& file_name) {
+  return LoadGains(text, file_name);
+}
+
+ControllerSpec LoadGainsFile(const std::string& path) { return LoadGains(ReadFile(path), path); }
+
+}  // namespace quadtune::problem

@@ -1,0 +1,63 @@
+// Problem: everything a problems/*.yaml file says, as plain value types of the modules. Loading
+// is strict (unknown or missing keys, wrong types, lengths and ranges are errors naming file,
+// line and key path, all reported together); saving writes the fully resolved problem.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "control/dob_dsc_controller.h"
+#include "cost/metrics.h"
+#include "model/airframe.h"
+#include "scenario/scenario.h"
+#include "sim/simulate.h"
+
+namespace quadtune::problem {
+
+inline constexpr int kSchemaVersion = 1;
+
+/// Which law and its gains.
+struct ControllerSpec {
+  std::string type = "dob_dsc";  ///< "dob_dsc".
+  control::DobDscGains dob_dsc;  ///< Gains when type == "dob_dsc".
+  bool operator==(const ControllerSpec&) const = default;
+};
+
+struct OutputOptions {
+  double trace_period = 0.05;  ///< trace.csv row spacing [s], a multiple of sample_period.
+  bool operator==(const OutputOptions&) const = default;
+};
+
+struct Problem {
+  std::string name;
+  std::string description;
+  std::string source_file;  ///< Where it was loaded from (not saved).
+  model::Airframe airframe;
+  ControllerSpec controller;
+  sim::SimulationOptions simulation;
+  cost::MetricsOptions metrics;
+  OutputOptions output;
+  std::vector<scenario::Scenario> scenarios;
+
+  bool operator==(const Problem& o) const {
+    return name == o.name && description == o.description && airframe == o.airframe &&
+           controller == o.controller && simulation == o.simulation && metrics == o.metrics &&
+           output == o.output && scenarios == o.scenarios;
+  }
+};
+
+/// Loads and validates; throws InputError with every error found.
+[[nodiscard]] Problem LoadProblemFile(const std::string& path);
+/// Same, from text; `file_name` is used in messages.
+[[nodiscard]] Problem LoadProblemString(const std::string& text,
+                                        const std::string& file_name = "<string>");
+/// The resolved problem as YAML (every default written out); loads back to an equal Problem.
+[[nodiscard]] std::string SaveProblemString(const Problem& problem);
+
+/// A gains file: `controller: {type: ..., gains: {...}}` as in a problem file.
+[[nodiscard]] ControllerSpec LoadGainsFile(const std::string& path);
+[[nodiscard]] ControllerSpec LoadGainsString(const std::string& text,
+                                             const std::string& file_name = "<string>");
+[[nodiscard]] std::string SaveGainsString(const ControllerSpec& controller);
+
+}  // namespace quadtune::problem

@@ -1,0 +1,143 @@
+// Writes the resolved problem: every field, defaults included, with round-trip precision.
+#include <cstdio>
+#include <numbers>
+#include <sstream>
+
+#include "problem/problem.h"
+
+namespace quadtune::problem {
+
+namespace {
+
+std::string Num(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+template <typename V>
+std::string Vec(const V& v) {
+  std::string s = "[";
+  for (int i = 0; i < v.size(); ++i) s += (i ? ", " : "") + Num(v[i]);
+  return s + "]";
+}
+
+std::string Quote(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (c == '\n') {
+      out += "\\n";
+      continue;
+    }
+    out += c;
+  }
+  return out + "\"";
+}
+
+void WriteGains(std::ostream& o, const control::DobDscGains& g, const std::string& indent) {
+  o << indent << "K1: " << Vec(g.K1) << "\n";
+  o << indent << "K2: " << Vec(g.K2) << "\n";
+  o << indent << "K3: " << Vec(g.K3) << "\n";
+  o << indent << "L1: " << Vec(g.L1) << "\n";
+  o << indent << "L2: " << Vec(g.L2) << "\n";
+  o << indent << "Gamma_p: " << Vec(g.Gamma_p) << "\n";
+  o << indent << "Gamma1: " << Vec(g.Gamma1) << "\n";
+  o << indent << "Gamma2: " << Vec(g.Gamma2) << "\n";
+  o << indent << "eps2: " << Num(g.eps2) << "\n";
+}
+
+void WriteController(std::ostream& o, const ControllerSpec& c) {
+  o << "controller:\n  type: " << c.type << "\n  gains:\n";
+  WriteGains(o, c.dob_dsc, "    ");
+}
+
+std::string Term(const scenario::SinusoidTerm& t) {
+  return "{amplitude: " + Num(t.amplitude) + ", omega: " + Num(t.omega) +
+         ", phase: " + Num(t.phase) + "}";
+}
+
+void WriteSignal(std::ostream& o, const char* name, const scenario::SinusoidSignal& s) {
+  o << "      " << name << ":\n        offset: " << Num(s.offset) << "\n        terms: [";
+  for (std::size_t i = 0; i < s.terms.size(); ++i) o << (i ? ", " : "") << Term(s.terms[i]);
+  o << "]\n";
+}
+
+void WriteDisturbance(std::ostream& o, const char* name, const scenario::Disturbance& d) {
+  o << "    " << name << ":\n";
+  o << "      constant: " << Vec(Eigen::Vector3d(d.axes[0].offset, d.axes[1].offset,
+                                                   d.axes[2].offset))
+    << "\n      sinusoids: [";
+  bool first = true;
+  for (int i = 0; i < 3; ++i) {
+    for (const auto& t : d.axes[i].terms) {
+      o << (first ? "" : ", ") << "{axis: " << static_cast<char>('x' + i)
+        << ", amplitude: " << Num(t.amplitude) << ", omega: " << Num(t.omega)
+        << ", phase: " << Num(t.phase) << "}";
+      first = false;
+    }
+  }
+  o << "]\n      steps: [";
+  for (std::size_t i = 0; i < d.steps.size(); ++i) {
+    const auto& s = d.steps[i];
+    o << (i ? ", " : "") << "{time: " << Num(s.time) << ", rise_time: " << Num(s.rise_time)
+      << ", value: " << Vec(s.value) << "}";
+  }
+  o << "]\n";
+}
+
+}  // namespace
+
+std::string SaveProblemString(const Problem& p) {
+  std::ostringstream o;
+  const auto& a = p.airframe;
+  const auto& s = p.simulation;
+  o << "# Resolved problem written by quadtune: every value, defaults included.\n";
+  o << "schema_version: " << kSchemaVersion << "\n";
+  o << "name: " << Quote(p.name) << "\n";
+  o << "description: " << Quote(p.description) << "\n";
+  o << "airframe:\n  mass: " << Num(a.m) << "\n  inertia: " << Vec(a.J)
+    << "\n  gravity: " << Num(a.g) << "\n  arm_length: " << Num(a.l)
+    << "\n  lift_coefficient: " << Num(a.b) << "\n  drag_coefficient: " << Num(a.c)
+    << "\n  rotor_speed_max: " << Num(a.w_max) << "\n";
+  WriteController(o, p.controller);
+  o << "simulation:\n  duration: " << Num(s.duration) << "\n  loop: " << sim::ToString(s.loop)
+    << "\n  integrator: " << sim::ToString(s.integrator) << "\n  step: " << Num(s.step)
+    << "\n  rtol: " << Num(s.rtol) << "\n  atol: " << Num(s.atol)
+    << "\n  max_step: " << Num(s.max_step) << "\n  control_rate_hz: " << Num(1.0 / s.control_period)
+    << "\n  sample_period: " << Num(s.sample_period) << "\n  noise_period: " << Num(s.noise_period)
+    << "\n  tilt_limit_deg: " << Num(s.tilt_limit * 180.0 / std::numbers::pi)
+    << "\n  position_error_limit: " << Num(s.position_error_limit)
+    << "\n  max_steps: " << s.max_steps << "\n";
+  o << "metrics:\n  steady_state_from: " << Num(p.metrics.t_ss)
+    << "\n  settling_band: " << Num(p.metrics.settling_band) << "\n";
+  o << "output:\n  trace_period: " << Num(p.output.trace_period) << "\n";
+  o << "scenarios:\n";
+  for (const auto& sc : p.scenarios) {
+    o << "  - name: " << Quote(sc.name) << "\n";
+    o << "    reference:\n      type: sinusoids\n";
+    WriteSignal(o, "x", sc.reference.position()[0]);
+    WriteSignal(o, "y", sc.reference.position()[1]);
+    WriteSignal(o, "z", sc.reference.position()[2]);
+    WriteSignal(o, "psi", sc.reference.yaw());
+    o << "    initial_state:\n      p: " << Vec(sc.initial.p) << "\n      p_dot: "
+      << Vec(sc.initial.p_dot) << "\n      q: " << Vec(sc.initial.q) << "\n      q_dot: "
+      << Vec(sc.initial.q_dot) << "\n";
+    WriteDisturbance(o, "force_disturbance", sc.d);
+    WriteDisturbance(o, "torque_disturbance", sc.tau_d);
+    o << "    noise: {q_variance: " << Num(sc.noise.q_variance)
+      << ", q_dot_variance: " << Num(sc.noise.q_dot_variance) << ", seed: " << sc.noise.seed
+      << "}\n";
+    o << "    mass_scale: " << Num(sc.mass_scale) << "\n";
+  }
+  return o.str();
+}
+
+std::string SaveGainsString(const ControllerSpec& c) {
+  std::ostringstream o;
+  o << "# Gains for quadtune simulate/verify --gains FILE.\n";
+  WriteController(o, c);
+  return o.str();
+}
+
+}  // namespace quadtune::problem

@@ -1,0 +1,80 @@
+// Internal to problem/: a strict reader over yaml-cpp nodes that records every error with
+// file, line, column and key path, and remembers where each key was so that semantic errors
+// found later (Validate()) can point at a line too.
+#pragma once
+
+#include <initializer_list>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <yaml-cpp/yaml.h>
+
+#include "common/errors.h"
+
+namespace quadtune::problem::internal {
+
+class YamlReader {
+ public:
+  explicit YamlReader(std::string file) : file_(std::move(file)) {}
+
+  /// Records an error at `node`'s position.
+  void Error(const YAML::Node& node, const std::string& path, const std::string& message);
+  /// Records an error with the position remembered for `path` (or its longest known prefix).
+  void ErrorAt(const std::string& path, const std::string& message);
+  /// Records an error at an explicit 1-based line and column.
+  void ErrorLine(int line, int column, const std::string& path, const std::string& message) {
+    errors_.push_back({.file = file_, .line = line, .column = column, .key_path = path,
+                       .message = message});
+  }
+  /// Adds semantic errors (key paths without positions), looking their positions up.
+  void AddLocated(const std::vector<ValidationError>& errors);
+
+  /// `node` must be a map whose keys are all in `allowed` (no duplicates) and that has every
+  /// key of `required`. Returns false when it is not a map.
+  bool ExpectMap(const YAML::Node& node, const std::string& path,
+                 std::initializer_list<const char*> allowed,
+                 std::initializer_list<const char*> required);
+
+  bool Has(const YAML::Node& map, const char* key) const;
+  bool ReadDouble(const YAML::Node& map, const std::string& path, const char* key, double* out);
+  bool ReadInt(const YAML::Node& map, const std::string& path, const char* key, long long* out);
+  bool ReadString(const YAML::Node& map, const std::string& path, const char* key,
+                  std::string* out);
+  bool ReadBool(const YAML::Node& map, const std::string& path, const char* key, bool* out);
+  /// A list of exactly N finite numbers.
+  template <int N>
+  bool ReadVector(const YAML::Node& map, const std::string& path, const char* key,
+                  Eigen::Matrix<double, N, 1>* out) {
+    double buf[N];
+    if (!ReadNumbers(map, path, key, N, buf)) return false;
+    for (int i = 0; i < N; ++i) (*out)[i] = buf[i];
+    return true;
+  }
+  /// A scalar node as a finite double.
+  bool AsDouble(const YAML::Node& node, const std::string& path, double* out);
+
+  [[nodiscard]] static std::string Join(const std::string& path, const std::string& key) {
+    return path.empty() ? key : path + "." + key;
+  }
+  [[nodiscard]] const std::vector<ValidationError>& errors() const { return errors_; }
+  [[nodiscard]] const std::string& file() const { return file_; }
+
+ private:
+  bool ReadNumbers(const YAML::Node& map, const std::string& path, const char* key, int n,
+                   double* out);
+  void Remember(const std::string& path, const YAML::Node& node);
+
+  std::string file_;
+  std::vector<ValidationError> errors_;
+  std::map<std::string, std::pair<int, int>> marks_;  // key path -> (line, column), 1-based
+};
+
+/// Levenshtein distance, for "did you mean" suggestions.
+int EditDistance(const std::string& a, const std::string& b);
+
+/// Parses text into a node; syntax errors become one ValidationError with line and column.
+bool ParseYaml(const std::string& text, YamlReader* reader, YAML::Node* root);
+
+}  // namespace quadtune::problem::internal
