@@ -75,13 +75,15 @@ DobDscTerms<T> ComputeDobDscTerms(const DobDscGains& k, const model::Airframe& a
   using std::cos;
   using std::sin;
   using std::sqrt;
-  using std::tan;
   using V3 = Eigen::Matrix<T, 3, 1>;
   DobDscTerms<T> o;
+  // One sine and cosine per angle serve (5) and R(q) of (16).
+  const T c_phi = cos(q[0]), s_phi = sin(q[0]);
+  const T c_theta = cos(q[1]), s_theta = sin(q[1]);
   const T c_psi = cos(q[2]), s_psi = sin(q[2]);
   // (5)-(6)
-  o.phibar = tan(q[0]);
-  o.thetabar = tan(q[1]);
+  o.phibar = s_phi / c_phi;
+  o.thetabar = s_theta / c_theta;
   o.Sq_phi = sqrt(T(1.0) + o.phibar * o.phibar);
   o.Sq_theta = sqrt(T(1.0) + o.thetabar * o.thetabar);
   // (8): e_1 = Phi(psi)(e_p' + Gamma_p e_p), Phi = [[c, s, 0], [s, -c, 0], [0, 0, 1]].
@@ -128,7 +130,8 @@ DobDscTerms<T> ComputeDobDscTerms(const DobDscGains& k, const model::Airframe& a
                          o.Y.cwiseProduct(o.e_2)) -
           o.C;
   // (16): rho_1' = -L_1 R(q) F/m - L_1 d_hat + Phi(psi) e_1 + L_1 G.
-  const V3 R = model::ThrustDirection<T>(q);
+  const V3 R(c_psi * s_theta * c_phi + s_psi * s_phi, s_psi * s_theta * c_phi - c_psi * s_phi,
+             c_theta * c_phi);  // R(q) of (1), as model::ThrustDirection
   V3 G(T(0.0), T(0.0), T(airframe.g));
   const V3 Phi_e1(c_psi * o.e_1[0] + s_psi * o.e_1[1], s_psi * o.e_1[0] - c_psi * o.e_1[1],
                   o.e_1[2]);

@@ -32,7 +32,16 @@ State ClosedLoop::InitialState() const {
   return x;
 }
 
-void ClosedLoop::EvaluateController(double t, const State& x, const NoiseSample& n,
+Exogenous ClosedLoop::ExogenousAt(double t) const {
+  Exogenous e;
+  e.t = t;
+  e.r = scenario_.reference.Sample(t);
+  e.d = scenario_.d.Value(t);
+  e.tau_d = scenario_.tau_d.Value(t);
+  return e;
+}
+
+void ClosedLoop::EvaluateController(const Exogenous& e, const State& x, const NoiseSample& n,
                                     control::ControlOutput* u, control::ControllerState* z_dot,
                                     Sample* sample) const {
   const int nz = controller_.state_size();
@@ -40,38 +49,36 @@ void ClosedLoop::EvaluateController(double t, const State& x, const NoiseSample&
   if (sample != nullptr) sample->x = y;
   y.q += n.q;
   y.q_dot += n.q_dot;
-  const scenario::ReferenceSample r = scenario_.reference.Sample(t);
   const control::ControllerState z = x.tail(nz);
-  controller_.Evaluate(t, y, r, z, u, z_dot, sample != nullptr ? &sample->s : nullptr);
+  controller_.Evaluate(e.t, y, e.r, z, u, z_dot, sample != nullptr ? &sample->s : nullptr);
   if (sample != nullptr) {
-    sample->t = t;
+    sample->t = e.t;
     sample->u = *u;
-    sample->r = r;
-    sample->d = scenario_.d.Value(t);
-    sample->tau_d = scenario_.tau_d.Value(t);
+    sample->r = e.r;
+    sample->d = e.d;
+    sample->tau_d = e.tau_d;
   }
 }
 
-void ClosedLoop::PlantDerivative(double t, const State& x, const control::ControlOutput& u,
-                                 State* x_dot) const {
+void ClosedLoop::PlantDerivative(const Exogenous& e, const State& x,
+                                 const control::ControlOutput& u, State* x_dot) const {
   const model::RigidState s = PlantPart(x);
   Eigen::Vector3d p_ddot, q_ddot;
-  model::PlantAccelerations(plant_, s, u.F, u.tau, scenario_.d.Value(t), scenario_.tau_d.Value(t),
-                            &p_ddot, &q_ddot);
+  model::PlantAccelerations(plant_, s, u.F, u.tau, e.d, e.tau_d, &p_ddot, &q_ddot);
   x_dot->segment<3>(0) = s.p_dot;
   x_dot->segment<3>(3) = p_ddot;
   x_dot->segment<3>(6) = s.q_dot;
   x_dot->segment<3>(9) = q_ddot;
 }
 
-void ClosedLoop::Derivative(double t, const State& x, const NoiseSample& n, State* x_dot,
-                            Sample* sample) const {
+void ClosedLoop::Derivative(const Exogenous& e, const State& x, const NoiseSample& n,
+                            State* x_dot, Sample* sample) const {
   const int nz = controller_.state_size();
   x_dot->resize(size());
   control::ControlOutput u;
   control::ControllerState z_dot(nz);
-  EvaluateController(t, x, n, &u, &z_dot, sample);
-  PlantDerivative(t, x, u, x_dot);
+  EvaluateController(e, x, n, &u, &z_dot, sample);
+  PlantDerivative(e, x, u, x_dot);
   x_dot->tail(nz) = z_dot;
 }
 

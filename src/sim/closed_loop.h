@@ -32,6 +32,15 @@ struct Sample {
   scenario::ReferenceSample r{};  ///< Reference at t.
 };
 
+/// The inputs of the loop that depend on time only: reference and true disturbances.
+/// Computed once per distinct time so that integrator stages at equal times share them.
+struct Exogenous {
+  double t = 0.0;
+  scenario::ReferenceSample r{};
+  Eigen::Vector3d d = Eigen::Vector3d::Zero();      ///< d(t) [m/s^2].
+  Eigen::Vector3d tau_d = Eigen::Vector3d::Zero();  ///< tau_d(t) [rad/s^2].
+};
+
 [[nodiscard]] model::RigidState PlantPart(const State& x);
 void SetPlantPart(const model::RigidState& s, State* x);
 
@@ -45,19 +54,31 @@ class ClosedLoop {
   [[nodiscard]] int size() const { return kPlantStates + controller_.state_size(); }
   [[nodiscard]] State InitialState() const;
 
+  /// Reference and disturbances at t.
+  [[nodiscard]] Exogenous ExogenousAt(double t) const;
+
   /// Continuous loop: x' = f(t, x) with the controller seeing q + n.q, q' + n.q_dot.
   /// Fills `sample` at (t, x) when not null.
   void Derivative(double t, const State& x, const NoiseSample& n, State* x_dot,
+                  Sample* sample) const {
+    Derivative(ExogenousAt(t), x, n, x_dot, sample);
+  }
+  /// Same, with the time-dependent inputs already evaluated at e.t.
+  void Derivative(const Exogenous& e, const State& x, const NoiseSample& n, State* x_dot,
                   Sample* sample) const;
 
-  /// Controller alone at (t, x): output, dz/dt and signals (for the sampled loop).
-  void EvaluateController(double t, const State& x, const NoiseSample& n,
+  /// Controller alone at (e.t, x): output, dz/dt and signals (for the sampled loop).
+  void EvaluateController(const Exogenous& e, const State& x, const NoiseSample& n,
                           control::ControlOutput* u, control::ControllerState* z_dot,
                           Sample* sample) const;
 
   /// Plant alone with the command held: the first 12 entries of x' (sampled loop).
-  void PlantDerivative(double t, const State& x, const control::ControlOutput& u,
+  void PlantDerivative(const Exogenous& e, const State& x, const control::ControlOutput& u,
                        State* x_dot) const;
+  void PlantDerivative(double t, const State& x, const control::ControlOutput& u,
+                       State* x_dot) const {
+    PlantDerivative(ExogenousAt(t), x, u, x_dot);
+  }
 
   [[nodiscard]] const model::Airframe& plant_airframe() const { return plant_; }
   [[nodiscard]] const control::Controller& controller() const { return controller_; }

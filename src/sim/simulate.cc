@@ -69,7 +69,12 @@ std::vector<ValidationError> SimulationOptions::Validate(const std::string& pref
   positive("max_step", max_step);
   const bool ok_control = positive("control_period", control_period);
   const bool ok_sample = positive("sample_period", sample_period);
-  const bool ok_noise = positive("noise_period", noise_period);
+  bool ok_noise = true;
+  if (!(std::isfinite(noise_period) && noise_period >= 0.0)) {
+    bad("noise_period", "expected a finite number >= 0 (0: one integration step), got " +
+                            std::to_string(noise_period));
+    ok_noise = false;
+  }
   if (!(tilt_limit > 0.0 && tilt_limit < std::numbers::pi / 2)) {
     bad("tilt_limit_deg", "expected a tilt limit in (0, 90) degrees: tan(phi), tan(theta) of (5) "
                           "are singular at 90");
@@ -85,7 +90,7 @@ std::vector<ValidationError> SimulationOptions::Validate(const std::string& pref
     bad("sample_period",
         Fmt("expected a multiple of the RK4 step %g s, got %g s", step, sample_period));
   }
-  if (rk4_continuous && !IsMultiple(noise_period, step)) {
+  if (rk4_continuous && !IsMultiple(NoisePeriod(), step)) {
     bad("noise_period",
         Fmt("expected a multiple of the RK4 step %g s, got %g s", step, noise_period));
   }
@@ -228,20 +233,23 @@ Verdict Dopri5(F&& f, double t0, double t1, State* x, State* f0, double* h,
 }
 
 /// Runs the checks that stop a run; `t` and plant state from `x`.
-Verdict CheckState(const ClosedLoop& loop, double t, const State& x,
+Verdict CheckState(double t, const State& x, const Eigen::Vector3d& p_r,
                    const SimulationOptions& o) {
   if (!x.allFinite()) {
     return {SimulationStatus::kNonFinite, Fmt("non-finite state at t = %.6g s", t), t};
   }
   const Eigen::Vector3d q = x.segment<3>(6);
-  const double tilt = Tilt(q);
-  if (tilt > o.tilt_limit || std::abs(q[0]) > o.tilt_limit || std::abs(q[1]) > o.tilt_limit) {
+  // cos(tilt) = cos(phi) cos(theta); compared without acos on the hot path.
+  const double cos_limit = std::cos(o.tilt_limit);
+  if (std::cos(q[0]) * std::cos(q[1]) < cos_limit || std::abs(q[0]) > o.tilt_limit ||
+      std::abs(q[1]) > o.tilt_limit) {
+    const double tilt = Tilt(q);
     return {SimulationStatus::kTiltLimit,
             Fmt("tilt %.2f deg (phi %.2f deg) exceeded the limit at t = %.6g s",
                 tilt * 180.0 / std::numbers::pi, q[0] * 180.0 / std::numbers::pi, t),
             t};
   }
-  const double e = (x.segment<3>(0) - loop.scenario().reference.Sample(t).p).norm();
+  const double e = (x.segment<3>(0) - p_r).norm();
   if (e > o.position_error_limit) {
     return {SimulationStatus::kPositionErrorLimit,
             Fmt("position error %.4g m exceeded the limit %.4g m at t = %.6g s", e,
@@ -269,15 +277,16 @@ SimulationResult ContinuousRk4(const ClosedLoop& loop, const SimulationOptions& 
   const double h = o.step;
   const std::int64_t steps = Ratio(o.duration, h);
   const std::int64_t per_sample = Ratio(o.sample_period, h);
-  const std::int64_t per_noise = Ratio(o.noise_period, h);
+  const std::int64_t per_noise = Ratio(o.NoisePeriod(), h);
   const bool noisy = loop.scenario().noise.enabled();
   const int n = loop.size();
   State x = loop.InitialState(), k1(n), k2(n), k3(n), k4(n), y(n);
   NoiseSample noise;
   Sample sample;
+  Exogenous e0 = loop.ExogenousAt(0.0);
   for (std::int64_t i = 0; i < steps; ++i) {
     const double t = static_cast<double>(i) * h;
-    if (Verdict v = CheckState(loop, t, x, o); v.stop()) {
+    if (Verdict v = CheckState(t, x, e0.r.p, o); v.stop()) {
       Finish(v, t, &res);
       return res;
     }
@@ -288,23 +297,27 @@ SimulationResult ContinuousRk4(const ClosedLoop& loop, const SimulationOptions& 
     }
     if (noisy && i % per_noise == 0) noise = NoiseAt(loop.scenario().noise, i / per_noise);
     const bool record = obs != nullptr && i % per_sample == 0;
-    loop.Derivative(t, x, noise, &k1, record ? &sample : nullptr);
+    // Stages 2 and 3 share t + h/2; stage 4's t + h is the next step's t.
+    const Exogenous e_half = loop.ExogenousAt(t + 0.5 * h);
+    Exogenous e1 = loop.ExogenousAt(static_cast<double>(i + 1) * h);
+    loop.Derivative(e0, x, noise, &k1, record ? &sample : nullptr);
     if (record) obs->OnSample(i / per_sample, sample);
     y = x + (0.5 * h) * k1;
-    loop.Derivative(t + 0.5 * h, y, noise, &k2, nullptr);
+    loop.Derivative(e_half, y, noise, &k2, nullptr);
     y = x + (0.5 * h) * k2;
-    loop.Derivative(t + 0.5 * h, y, noise, &k3, nullptr);
+    loop.Derivative(e_half, y, noise, &k3, nullptr);
     y = x + h * k3;
-    loop.Derivative(t + h, y, noise, &k4, nullptr);
+    loop.Derivative(e1, y, noise, &k4, nullptr);
     x += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    e0 = std::move(e1);
     res.rhs_evaluations += 4;
     ++res.steps;
   }
   const double t_end = static_cast<double>(steps) * h;
-  Verdict v = CheckState(loop, t_end, x, o);
+  Verdict v = CheckState(t_end, x, e0.r.p, o);
   if (!v.stop() && obs != nullptr && steps % per_sample == 0) {
     if (noisy && steps % per_noise == 0) noise = NoiseAt(loop.scenario().noise, steps / per_noise);
-    loop.Derivative(t_end, x, noise, &k1, &sample);
+    loop.Derivative(e0, x, noise, &k1, &sample);
     obs->OnSample(steps / per_sample, sample);
   }
   Finish(v, t_end, &res);
@@ -317,7 +330,7 @@ SimulationResult ContinuousDopri5(const ClosedLoop& loop, const SimulationOption
   const bool noisy = loop.scenario().noise.enabled();
   const double T = o.duration, ts = o.sample_period;
   const double eps_t = 1e-9 * std::min(ts, o.step);
-  const std::int64_t segments = noisy ? static_cast<std::int64_t>(std::ceil(T / o.noise_period - 1e-9)) : 1;
+  const std::int64_t segments = noisy ? static_cast<std::int64_t>(std::ceil(T / o.NoisePeriod() - 1e-9)) : 1;
   const int n = loop.size();
   State x = loop.InitialState(), f0(n), scratch(n), scratch_dot(n);
   NoiseSample noise;
@@ -326,20 +339,22 @@ SimulationResult ContinuousDopri5(const ClosedLoop& loop, const SimulationOption
   double h = o.step;
   auto sample_time = [&](std::int64_t k) { return static_cast<double>(k) * ts; };
   for (std::int64_t s = 0; s < segments; ++s) {
-    const double t0 = noisy ? static_cast<double>(s) * o.noise_period : 0.0;
-    const double t1 = noisy ? std::min(T, static_cast<double>(s + 1) * o.noise_period) : T;
-    if (Verdict v = CheckState(loop, t0, x, o); v.stop()) {
+    const double t0 = noisy ? static_cast<double>(s) * o.NoisePeriod() : 0.0;
+    const double t1 = noisy ? std::min(T, static_cast<double>(s + 1) * o.NoisePeriod()) : T;
+    const Exogenous e_start = loop.ExogenousAt(t0);
+    if (Verdict v = CheckState(t0, x, e_start.r.p, o); v.stop()) {
       Finish(v, t0, &res);
       return res;
     }
     if (noisy) noise = NoiseAt(loop.scenario().noise, s);
     const bool record = obs != nullptr && std::abs(sample_time(next_k) - t0) <= eps_t;
-    loop.Derivative(t0, x, noise, &f0, record ? &sample : nullptr);
+    loop.Derivative(e_start, x, noise, &f0, record ? &sample : nullptr);
     ++res.rhs_evaluations;
     if (record) obs->OnSample(next_k++, sample);
     auto on_step = [&](const DenseStep& dense, const State& x_new) -> Verdict {
       const double t_new = dense.t0 + dense.h;
-      if (Verdict v = CheckState(loop, t_new, x_new, o); v.stop()) return v;
+      const Eigen::Vector3d p_r = loop.scenario().reference.Sample(t_new).p;
+      if (Verdict v = CheckState(t_new, x_new, p_r, o); v.stop()) return v;
       if (obs == nullptr) return {};
       // Samples strictly inside this step, and at its end unless that is the segment's end
       // (those are taken at the next segment's start, with its noise).
@@ -360,7 +375,7 @@ SimulationResult ContinuousDopri5(const ClosedLoop& loop, const SimulationOption
       return res;
     }
   }
-  Verdict v = CheckState(loop, T, x, o);
+  Verdict v = CheckState(T, x, loop.scenario().reference.Sample(T).p, o);
   if (!v.stop() && obs != nullptr && std::abs(sample_time(next_k) - T) <= eps_t) {
     loop.Derivative(T, x, noise, &f0, &sample);
     obs->OnSample(next_k++, sample);
@@ -391,14 +406,15 @@ SimulationResult Sampled(const ClosedLoop& loop, const SimulationOptions& o,
   auto plant = [&](double t, const State& xx, State* dx) { loop.PlantDerivative(t, xx, u, dx); };
   for (std::int64_t k = 0; k < periods; ++k) {
     const double t = static_cast<double>(k) * Tc;
-    if (Verdict v = CheckState(loop, t, x, o); v.stop()) {
+    const Exogenous e_k = loop.ExogenousAt(t);
+    if (Verdict v = CheckState(t, x, e_k.r.p, o); v.stop()) {
       Finish(v, t, &res);
       return res;
     }
     // Zero-order hold: one controller evaluation per period, noise drawn per period.
     const NoiseSample noise = noisy ? NoiseAt(loop.scenario().noise, k) : NoiseSample{};
     const bool record = obs != nullptr && k % per_sample == 0;
-    loop.EvaluateController(t, x, noise, &u, &z_dot, record ? &sample : nullptr);
+    loop.EvaluateController(e_k, x, noise, &u, &z_dot, record ? &sample : nullptr);
     if (record) obs->OnSample(k / per_sample, sample);
     // The plant's controller entries have zero derivative inside a period.
     if (o.integrator == IntegratorType::kRk4) {
@@ -419,7 +435,8 @@ SimulationResult Sampled(const ClosedLoop& loop, const SimulationOptions& o,
       plant(t, x, &f0);
       ++res.rhs_evaluations;
       auto on_step = [&](const DenseStep& dense, const State& x_new) {
-        return CheckState(loop, dense.t0 + dense.h, x_new, o);
+        const double t_new = dense.t0 + dense.h;
+        return CheckState(t_new, x_new, loop.scenario().reference.Sample(t_new).p, o);
       };
       Verdict v = Dopri5(plant, t, t + Tc, &x, &f0, &h, o, &res, on_step);
       if (v.stop()) {
@@ -432,10 +449,11 @@ SimulationResult Sampled(const ClosedLoop& loop, const SimulationOptions& o,
     x.tail(nz) += Tc * z_dot;
   }
   const double t_end = static_cast<double>(periods) * Tc;
-  Verdict v = CheckState(loop, t_end, x, o);
+  const Exogenous e_end = loop.ExogenousAt(t_end);
+  Verdict v = CheckState(t_end, x, e_end.r.p, o);
   if (!v.stop() && obs != nullptr && periods % per_sample == 0) {
     const NoiseSample noise = noisy ? NoiseAt(loop.scenario().noise, periods) : NoiseSample{};
-    loop.EvaluateController(t_end, x, noise, &u, &z_dot, &sample);
+    loop.EvaluateController(e_end, x, noise, &u, &z_dot, &sample);
     obs->OnSample(periods / per_sample, sample);
   }
   Finish(v, t_end, &res);

@@ -30,10 +30,13 @@ struct SimulationOptions {
   double max_step = 0.05;      ///< Dormand-Prince largest step [s].
   double control_period = 2e-3;  ///< Sampled loop: period of the zero-order hold [s].
   double sample_period = 1e-3;   ///< Metrics sample grid [s].
-  double noise_period = 1e-3;    ///< Continuous loop: hold period of measurement noise [s].
+  double noise_period = 0.0;     ///< Continuous loop: noise hold period [s]; 0 = `step`.
   double tilt_limit = 85.0 * std::numbers::pi / 180.0;  ///< Stop when the tilt exceeds it [rad].
   double position_error_limit = 100.0;  ///< Stop when ||p - p_r|| exceeds it [m].
   std::int64_t max_steps = 20'000'000;  ///< Stop after this many integrator steps.
+
+  /// Hold period of measurement noise in the continuous loop [s].
+  [[nodiscard]] double NoisePeriod() const { return noise_period > 0.0 ? noise_period : step; }
 
   /// Every inconsistent field, named under `prefix`.
   [[nodiscard]] std::vector<ValidationError> Validate(const std::string& prefix = "") const;

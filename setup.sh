@@ -1,0 +1,60 @@
+#!/usr/bin/env bash
+# quadtune set-up: installs the Debian 12 packages that are missing, builds, and runs a job.
+#
+#   bash setup.sh demo    set up, then simulate the paper problem (problems/ha_park_2022.yaml)
+#   bash setup.sh test    set up, then build with the ci preset and run the whole test suite
+#   bash setup.sh deps    print the Debian packages quadtune needs
+#
+# Installing needs root (or sudo). Without either, install the packages that `deps` prints by
+# other means and set QUADTUNE_NO_INSTALL=1.
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")"
+
+PACKAGES=(cmake g++ make pkg-config libeigen3-dev libnlopt-cxx-dev libceres-dev libyaml-cpp-dev
+          libcli11-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev)
+
+install_missing() {
+  local missing=()
+  for p in "${PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  [ ${#missing[@]} -eq 0 ] && return 0
+  if [ "${QUADTUNE_NO_INSTALL:-0}" = 1 ]; then
+    echo "setup.sh: missing packages: ${missing[*]} (QUADTUNE_NO_INSTALL=1, not installing)" >&2
+    exit 2
+  fi
+  local sudo=()
+  if [ "$(id -u)" != 0 ]; then
+    if command -v sudo >/dev/null 2>&1; then sudo=(sudo); else
+      echo "setup.sh: need root to install: ${missing[*]}" >&2
+      echo "  run as root, or install them yourself and set QUADTUNE_NO_INSTALL=1" >&2
+      exit 2
+    fi
+  fi
+  echo "setup.sh: installing ${missing[*]}"
+  "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get update -qq
+  "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}"
+}
+
+build() {  # $1 = preset
+  cmake --preset "$1" >/dev/null
+  cmake --build --preset "$1"
+}
+
+case "${1:-}" in
+  deps) printf '%s\n' "${PACKAGES[@]}" ;;
+  demo)
+    install_missing
+    build release
+    ./build/release/src/cli/quadtune simulate problems/ha_park_2022.yaml --out out/ha_park_2022
+    ;;
+  test)
+    install_missing
+    build ci
+    ctest --preset ci
+    ;;
+  *)
+    sed -n '2,10p' "$0" | sed 's/^# \{0,1\}//'
+    exit 2
+    ;;
+esac

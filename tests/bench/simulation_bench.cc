@@ -1,0 +1,82 @@
+// Benchmarks of the closed loop on the paper problem: one right-hand side, one 60 s simulation
+// with RK4 at 1 ms and with Dormand-Prince at several tolerances. Counters report the work
+// done (steps, RHS evaluations) and the steady RMSE each configuration reaches, so accuracy and
+// speed are read side by side.
+#include <benchmark/benchmark.h>
+
+#include "control/dob_dsc_controller.h"
+#include "cost/run.h"
+#include "test_utils/paper_problem.h"
+
+namespace quadtune {
+namespace {
+
+void BM_RightHandSide(benchmark::State& state) {
+  const model::Airframe airframe = testing::PaperAirframe();
+  const scenario::Scenario scenario = testing::PaperScenario();
+  const control::DobDscController controller(control::DobDscGains::HaPark2022(), airframe);
+  const sim::ClosedLoop loop(airframe, controller, scenario);
+  sim::State x = loop.InitialState(), x_dot(loop.size());
+  double t = 0.0;
+  for (auto _ : state) {
+    loop.Derivative(t, x, {}, &x_dot, nullptr);
+    benchmark::DoNotOptimize(x_dot.data());
+    t += 1e-3;
+  }
+}
+BENCHMARK(BM_RightHandSide);
+
+void RunPaper(benchmark::State& state, const sim::SimulationOptions& options) {
+  const model::Airframe airframe = testing::PaperAirframe();
+  const scenario::Scenario scenario = testing::PaperScenario();
+  const control::DobDscController controller(control::DobDscGains::HaPark2022(), airframe);
+  cost::MetricsOptions metrics;
+  metrics.t_ss = 20.0;
+  cost::RunOutput out;
+  for (auto _ : state) {
+    out = cost::RunScenario(airframe, controller, scenario, options, metrics, 0);
+    // (DoNotOptimize on a double lvalue is miscompiled with Debian's benchmark 1.7 and GCC 12:
+    // its "+r,m" constraint hands the double to a general register; use the address.)
+    const cost::Metrics* m = &out.metrics;
+    benchmark::DoNotOptimize(m);
+    benchmark::ClobberMemory();
+  }
+  state.counters["steps"] = static_cast<double>(out.sim.steps);
+  state.counters["rhs"] = static_cast<double>(out.sim.rhs_evaluations);
+  state.counters["rmse_steady"] = out.metrics.rmse_steady;
+  state.counters["sim_s_per_wall_s"] =
+      benchmark::Counter(60.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+void BM_PaperRk4(benchmark::State& state) {
+  sim::SimulationOptions o;
+  o.duration = 60.0;
+  o.step = static_cast<double>(state.range(0)) * 1e-4;  // step in units of 0.1 ms
+  o.sample_period = o.step * std::ceil(1e-3 / o.step - 1e-9);
+  RunPaper(state, o);
+}
+// 1 ms (the reference), and larger steps; sample period is the smallest multiple of the step >= 1 ms.
+BENCHMARK(BM_PaperRk4)->Arg(10)->Arg(20)->Arg(50)->Arg(100)->Arg(200)->Unit(benchmark::kMillisecond);
+
+void BM_PaperDopri5(benchmark::State& state) {
+  sim::SimulationOptions o;
+  o.duration = 60.0;
+  o.integrator = sim::IntegratorType::kDopri5;
+  o.rtol = std::pow(10.0, -static_cast<double>(state.range(0)));
+  o.atol = o.rtol * 1e-2;
+  o.sample_period = static_cast<double>(state.range(1)) * 1e-3;
+  RunPaper(state, o);
+}
+// (-log10 rtol, sample period in ms)
+BENCHMARK(BM_PaperDopri5)
+    ->Args({4, 1})
+    ->Args({4, 10})
+    ->Args({6, 1})
+    ->Args({6, 10})
+    ->Args({8, 10})
+    ->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace quadtune
+
+BENCHMARK_MAIN();
