@@ -5,7 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli/commands.h"
-#include "control/dob_dsc_controller.h"
+#include "control/controller_spec.h"
 #include "cost/run.h"
 #include "report/metrics_json.h"
 #include "report/output_dir.h"
@@ -52,7 +52,8 @@ int RunSimulate(const SimulateArgs& a, Context& ctx) {
     throw InputError("--scenario: no scenario named '" + a.scenario + "' in " + a.problem_file +
                      "; valid choices are: " + names);
   }
-  const control::DobDscController controller(p.controller.dob_dsc, p.airframe);
+  const std::unique_ptr<control::Controller> controller =
+      control::MakeController(p.controller, p.airframe);
   const std::int64_t decimation =
       std::llround(p.output.trace_period / p.simulation.sample_period);
   report::OutputDir dir(a.out_dir);
@@ -61,7 +62,7 @@ int RunSimulate(const SimulateArgs& a, Context& ctx) {
   for (std::size_t i = 0; i < chosen.size(); ++i) {
     const scenario::Scenario& s = *chosen[i];
     cost::RunOutput run =
-        cost::RunScenario(p.airframe, controller, s, p.simulation, p.metrics, decimation);
+        cost::RunScenario(p.airframe, *controller, s, p.simulation, p.metrics, decimation);
     const std::string trace_name = i == 0 ? "trace.csv" : "trace_" + s.name + ".csv";
     std::ostringstream csv;
     model::Airframe plant = p.airframe;

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "control/dob_dsc_controller.h"
+#include "control/controller_spec.h"
 #include "cost/metrics.h"
 #include "model/airframe.h"
 #include "scenario/scenario.h"
@@ -16,12 +16,7 @@ namespace quadtune::problem {
 
 inline constexpr int kSchemaVersion = 1;
 
-/// Which law and its gains.
-struct ControllerSpec {
-  std::string type = "dob_dsc";  ///< "dob_dsc".
-  control::DobDscGains dob_dsc;  ///< Gains when type == "dob_dsc".
-  bool operator==(const ControllerSpec&) const = default;
-};
+using control::ControllerSpec;
 
 struct OutputOptions {
   double trace_period = 0.05;  ///< trace.csv row spacing [s], a multiple of sample_period.
