@@ -1,5 +1,5 @@
 add_subdirectory(test_utils)
-foreach(dir common model scenario control sim cost certify tune problem report cli integration)
+foreach(dir common model scenario control rbsmc sim cost certify tune problem report cli integration paper)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
