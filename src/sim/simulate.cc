@@ -299,7 +299,7 @@ SimulationResult ContinuousRk4(const ClosedLoop& loop, const SimulationOptions& 
     const bool record = obs != nullptr && i % per_sample == 0;
     // Stages 2 and 3 share t + h/2; stage 4's t + h is the next step's t.
     const Exogenous e_half = loop.ExogenousAt(t + 0.5 * h);
-    Exogenous e1 = loop.ExogenousAt(static_cast<double>(i + 1) * h);
+    Exogenous e_next = loop.ExogenousAt(static_cast<double>(i + 1) * h);
     loop.Derivative(e0, x, noise, &k1, record ? &sample : nullptr);
     if (record) obs->OnSample(i / per_sample, sample);
     y = x + (0.5 * h) * k1;
@@ -307,9 +307,9 @@ SimulationResult ContinuousRk4(const ClosedLoop& loop, const SimulationOptions& 
     y = x + (0.5 * h) * k2;
     loop.Derivative(e_half, y, noise, &k3, nullptr);
     y = x + h * k3;
-    loop.Derivative(e1, y, noise, &k4, nullptr);
+    loop.Derivative(e_next, y, noise, &k4, nullptr);
     x += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-    e0 = std::move(e1);
+    e0 = std::move(e_next);
     res.rhs_evaluations += 4;
     ++res.steps;
   }

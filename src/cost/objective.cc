@@ -1,0 +1,131 @@
+#include "cost/objective.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace quadtune::cost {
+
+const std::vector<std::string>& GoalMetricNames() {
+  static const std::vector<std::string> names = {
+      "rmse_steady",          "err_max_steady",         "thrust_max",
+      "torque_abs_max",       "torque_rms",             "input_overshoot_thrust",
+      "input_overshoot_torque", "settling_time_attitude", "saturation_fraction",
+      "tilt_max_deg",         "thrust_nonpositive_fraction"};
+  return names;
+}
+
+double GoalMetricValue(const Metrics& m, const std::string& name) {
+  if (m.status != "ok") return kFailurePenalty;
+  double v = kFailurePenalty;
+  if (name == "rmse_steady") v = m.rmse_steady;
+  else if (name == "err_max_steady") v = m.err_max_steady;
+  else if (name == "thrust_max") v = m.thrust_max;
+  else if (name == "torque_abs_max") v = m.torque_abs_max.maxCoeff();
+  else if (name == "torque_rms") v = m.torque_rms.maxCoeff();
+  else if (name == "input_overshoot_thrust") v = m.input_overshoot_thrust;
+  else if (name == "input_overshoot_torque") v = m.input_overshoot_torque.maxCoeff();
+  else if (name == "settling_time_attitude") v = m.settling_time_attitude;
+  else if (name == "saturation_fraction") v = m.saturation_fraction;
+  else if (name == "tilt_max_deg") v = m.tilt_max_deg;
+  else if (name == "thrust_nonpositive_fraction") v = m.thrust_nonpositive_fraction;
+  return std::isfinite(v) ? v : kFailurePenalty;
+}
+
+std::vector<ValidationError> ObjectiveOptions::Validate(const std::string& prefix) const {
+  std::vector<ValidationError> errors;
+  const auto& names = GoalMetricNames();
+  bool any_soft = false;
+  for (std::size_t i = 0; i < goals.size(); ++i) {
+    const std::string p = prefix + "goals[" + std::to_string(i) + "]";
+    const Goal& g = goals[i];
+    if (std::find(names.begin(), names.end(), g.metric) == names.end()) {
+      std::string valid;
+      for (const auto& n : names) valid += (valid.empty() ? "" : ", ") + n;
+      errors.push_back({.key_path = p + ".metric",
+                        .message = "unknown metric '" + g.metric + "'; valid choices are: " + valid});
+    }
+    if (!(std::isfinite(g.target) && g.target > 0.0)) {
+      errors.push_back({.key_path = p + ".target", .message = "expected a target > 0"});
+    }
+    if (!(std::isfinite(g.weight) && g.weight > 0.0)) {
+      errors.push_back({.key_path = p + ".weight", .message = "expected a weight > 0"});
+    }
+    any_soft = any_soft || !g.hard;
+  }
+  if (!any_soft) {
+    errors.push_back({.key_path = prefix + "goals",
+                      .message = "expected at least one soft goal (hard: false) to minimise"});
+  }
+  return errors;
+}
+
+ScenarioOutcome EvaluateScenario(const model::Airframe& airframe,
+                                 const control::Controller& controller,
+                                 const scenario::Scenario& scenario,
+                                 const sim::SimulationOptions& simulation,
+                                 const MetricsOptions& metrics) {
+  MetricsOptions m = metrics;
+  m.keep_steady_errors = true;
+  RunOutput run = RunScenario(airframe, controller, scenario, simulation, m, 0);
+  ScenarioOutcome out;
+  out.scenario = scenario.name;
+  if (run.metrics.status == "ok" && !run.metrics.steady_errors.empty()) {
+    const double scale = 1.0 / std::sqrt(static_cast<double>(run.metrics.steady_errors.size()));
+    out.residuals.reserve(3 * run.metrics.steady_errors.size());
+    for (const auto& e : run.metrics.steady_errors) {
+      for (int i = 0; i < 3; ++i) out.residuals.push_back(scale * e[i]);
+    }
+  }
+  run.metrics.steady_errors.clear();
+  out.metrics = std::move(run.metrics);
+  return out;
+}
+
+ObjectiveResult Aggregate(std::vector<ScenarioOutcome> outcomes, const ObjectiveOptions& o) {
+  ObjectiveResult r;
+  for (const auto& s : outcomes) {
+    if (s.metrics.status != "ok") ++r.failed_runs;
+  }
+  double soft = 0.0;
+  for (const Goal& g : o.goals) {
+    GoalValue v{.metric = g.metric, .target = g.target, .hard = g.hard};
+    double acc = 0.0;
+    for (const auto& s : outcomes) {
+      const double x = GoalMetricValue(s.metrics, g.metric);
+      acc = (o.over_scenarios == OverScenarios::kWorst) ? std::max(acc, x) : acc + x;
+    }
+    if (o.over_scenarios == OverScenarios::kMean && !outcomes.empty()) {
+      acc /= static_cast<double>(outcomes.size());
+    }
+    v.value = acc;
+    v.normalized = acc / g.target;
+    v.met = v.normalized <= 1.0;
+    if (g.hard) {
+      r.constraints.push_back(v.normalized - 1.0);
+    } else {
+      const double term = g.weight * v.normalized;
+      soft = (o.aggregate == Aggregate::kMax) ? std::max(soft, term) : soft + term;
+    }
+    r.goals.push_back(v);
+  }
+  r.cost = soft;
+  r.feasible = r.failed_runs == 0 &&
+               std::all_of(r.constraints.begin(), r.constraints.end(),
+                           [](double c) { return c <= 0.0; });
+  for (auto& s : outcomes) {
+    r.residuals.insert(r.residuals.end(), s.residuals.begin(), s.residuals.end());
+  }
+  r.scenarios = std::move(outcomes);
+  return r;
+}
+
+ObjectiveResult EvaluateObjective(const ObjectiveProblem& p, const control::ControllerSpec& spec) {
+  const auto controller = control::MakeController(spec, p.airframe);
+  std::vector<ScenarioOutcome> outcomes;
+  for (const auto& s : p.scenarios) {
+    outcomes.push_back(EvaluateScenario(p.airframe, *controller, s, p.simulation, p.metrics));
+  }
+  return Aggregate(std::move(outcomes), p.objective);
+}
+
+}  // namespace quadtune::cost

@@ -1,0 +1,405 @@
+#include "tune/tuner.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <mutex>
+
+#include <ceres/ceres.h>
+#include <nlopt.hpp>
+
+#include "common/random.h"
+
+namespace quadtune::tune {
+
+namespace {
+
+struct AlgorithmInfo {
+  const char* name;
+  nlopt::algorithm id;
+  bool global;
+  bool constraints;  ///< Takes inequality constraints natively.
+};
+
+const std::vector<AlgorithmInfo>& Algorithms() {
+  static const std::vector<AlgorithmInfo> list = {
+      {"GN_DIRECT", nlopt::GN_DIRECT, true, false},
+      {"GN_DIRECT_L", nlopt::GN_DIRECT_L, true, false},
+      {"GN_ORIG_DIRECT_L", nlopt::GN_ORIG_DIRECT_L, true, true},
+      {"GN_CRS2_LM", nlopt::GN_CRS2_LM, true, false},
+      {"GN_ISRES", nlopt::GN_ISRES, true, true},
+      {"GN_ESCH", nlopt::GN_ESCH, true, false},
+      {"GN_MLSL_LDS", nlopt::G_MLSL_LDS, true, false},
+      {"LN_BOBYQA", nlopt::LN_BOBYQA, false, false},
+      {"LN_COBYLA", nlopt::LN_COBYLA, false, true},
+      {"LN_SBPLX", nlopt::LN_SBPLX, false, false},
+      {"LN_NELDERMEAD", nlopt::LN_NELDERMEAD, false, false},
+  };
+  return list;
+}
+
+const AlgorithmInfo* FindAlgorithm(const std::string& name) {
+  for (const auto& a : Algorithms())
+    if (name == a.name) return &a;
+  return nullptr;
+}
+
+double Violation(const Evaluation& e) {
+  double v = 0.0;
+  for (double c : e.constraints) v += std::max(0.0, c);
+  return v;
+}
+
+std::string ResultName(nlopt::result r) {
+  switch (r) {
+    case nlopt::SUCCESS: return "SUCCESS";
+    case nlopt::STOPVAL_REACHED: return "STOPVAL_REACHED";
+    case nlopt::FTOL_REACHED: return "FTOL_REACHED";
+    case nlopt::XTOL_REACHED: return "XTOL_REACHED";
+    case nlopt::MAXEVAL_REACHED: return "MAXEVAL_REACHED";
+    case nlopt::MAXTIME_REACHED: return "MAXTIME_REACHED";
+    default: return "FAILURE";
+  }
+}
+
+/// Shared by all starts: progress counters and the interrupt flag.
+struct Shared {
+  const ObjectiveFn& objective;
+  const SearchSpace& space;
+  EvaluationLog* log;
+  const std::atomic<bool>* stop;
+  const ProgressFn& progress;
+  int budget = 0;
+  std::mutex mutex;  // guards done, best, progress calls
+  int done = 0;
+  double best = std::numeric_limits<double>::infinity();
+};
+
+/// One start's sequential state. Every evaluation goes through Evaluate().
+class StartContext {
+ public:
+  StartContext(Shared* shared, int start, bool parallel_ok, StartResult* result)
+      : s_(shared), start_(start), parallel_ok_(parallel_ok), result_(result) {}
+
+  bool Stopped() const { return s_->stop != nullptr && s_->stop->load(); }
+
+  const Evaluation& Evaluate(const Eigen::VectorXd& u) {
+    // The last few points are cached: NLopt asks for constraints separately at the same point.
+    for (const auto& [cu, ce] : cache_)
+      if (cu == u) return ce;
+    std::optional<Evaluation> replay;
+    if (s_->log != nullptr) replay = s_->log->Replay(start_, index_, u);
+    Evaluation e = replay ? std::move(*replay) : s_->objective(s_->space.ToPhysical(u), parallel_ok_);
+    EvaluationRecord rec{start_, index_, stage_, u, e};
+    if (!replay && s_->log != nullptr) s_->log->Record(rec);
+    if (replay) ++result_->replayed;
+    ++index_;
+    ++result_->evaluations;
+    ++stage_result_->evaluations;
+    if (first_ || Better(e, best_)) {
+      best_ = e;
+      best_u_ = u;
+      first_ = false;
+    }
+    stage_result_->best_cost = std::min(stage_result_->best_cost, e.feasible ? e.cost : stage_result_->best_cost);
+    history_.push_back(std::move(rec));
+    {
+      std::lock_guard<std::mutex> lock(s_->mutex);
+      ++s_->done;
+      if (e.feasible) s_->best = std::min(s_->best, e.cost);
+      if (s_->progress) s_->progress({s_->done, s_->budget, s_->best, stage_result_->algorithm});
+    }
+    cache_.insert(cache_.begin(), {u, std::move(e)});
+    if (cache_.size() > 4) cache_.pop_back();
+    return cache_.front().second;
+  }
+
+  void BeginStage(int stage, StageResult* r) {
+    stage_ = stage;
+    stage_result_ = r;
+  }
+  int start() const { return start_; }
+  const Evaluation& best() const { return best_; }
+  const Eigen::VectorXd& best_u() const { return best_u_; }
+  bool has_best() const { return !first_; }
+  std::vector<EvaluationRecord>& history() { return history_; }
+  const SearchSpace& space() const { return s_->space; }
+
+ private:
+  Shared* s_;
+  int start_;
+  bool parallel_ok_;
+  StartResult* result_;
+  StageResult* stage_result_ = nullptr;
+  int index_ = 0;
+  int stage_ = -1;
+  bool first_ = true;
+  Evaluation best_;
+  Eigen::VectorXd best_u_;
+  std::vector<std::pair<Eigen::VectorXd, Evaluation>> cache_;
+  std::vector<EvaluationRecord> history_;
+};
+
+struct NloptData {
+  StartContext* ctx;
+  nlopt::opt* outer;
+};
+
+double NloptObjective(const std::vector<double>& x, std::vector<double>& /*grad*/, void* data) {
+  auto* d = static_cast<NloptData*>(data);
+  if (d->ctx->Stopped()) d->outer->force_stop();
+  const Eigen::VectorXd u = Eigen::Map<const Eigen::VectorXd>(x.data(), static_cast<int>(x.size()));
+  return d->ctx->Evaluate(u).cost;
+}
+
+void NloptConstraints(unsigned m, double* result, unsigned n, const double* x, double* /*grad*/,
+                      void* data) {
+  auto* d = static_cast<NloptData*>(data);
+  const Eigen::VectorXd u = Eigen::Map<const Eigen::VectorXd>(x, static_cast<int>(n));
+  const Evaluation& e = d->ctx->Evaluate(u);
+  for (unsigned i = 0; i < m; ++i) result[i] = i < e.constraints.size() ? e.constraints[i] : 0.0;
+}
+
+void RunNloptStage(StartContext* ctx, const AlgorithmInfo& alg, int budget, double xtol,
+                   std::uint64_t seed, int n_constraints, StageResult* r) {
+  const unsigned n = static_cast<unsigned>(ctx->space().size());
+  nlopt::srand(seed);  // NLopt's generator is thread-local: seeds this start only
+  const bool wrap = n_constraints > 0 && !alg.constraints;
+  nlopt::opt inner(alg.id, n);
+  nlopt::opt outer = wrap ? nlopt::opt(nlopt::AUGLAG, n) : inner;
+  nlopt::opt local(nlopt::LN_BOBYQA, n);
+  local.set_xtol_rel(xtol);
+  if (alg.id == nlopt::G_MLSL_LDS) {
+    local.set_maxeval(std::max(10, budget / 10));
+    (wrap ? inner : outer).set_local_optimizer(local);
+  }
+  if (wrap) {
+    inner.set_xtol_rel(xtol);
+    inner.set_maxeval(std::max(10, budget / 4));
+    inner.set_lower_bounds(0.0);
+    inner.set_upper_bounds(1.0);
+    outer.set_local_optimizer(inner);
+  }
+  outer.set_lower_bounds(0.0);
+  outer.set_upper_bounds(1.0);
+  outer.set_xtol_rel(xtol);
+  outer.set_maxeval(budget);
+  NloptData data{ctx, &outer};
+  outer.set_min_objective(NloptObjective, &data);
+  if (n_constraints > 0) {
+    outer.add_inequality_mconstraint(NloptConstraints, &data,
+                                     std::vector<double>(static_cast<std::size_t>(n_constraints), 0.0));
+  }
+  std::vector<double> x(n, 0.5);
+  if (ctx->has_best()) {
+    for (unsigned i = 0; i < n; ++i) x[i] = ctx->best_u()[i];
+  }
+  double f = 0.0;
+  try {
+    r->termination = ResultName(outer.optimize(x, f));
+  } catch (const nlopt::forced_stop&) {
+    r->termination = "FORCED_STOP";
+  } catch (const nlopt::roundoff_limited&) {
+    r->termination = "ROUNDOFF_LIMITED";
+  } catch (const std::exception& e) {
+    r->termination = std::string("FAILURE: ") + e.what();
+  }
+}
+
+/// Ceres residual: one objective evaluation per call; false when the run failed or the
+/// budget is spent (Ceres' failure contract; no exception crosses it).
+struct CeresResiduals {
+  StartContext* ctx;
+  int m;
+  int* budget_left;
+  bool operator()(double const* const* params, double* residuals) const {
+    if (*budget_left <= 0 || ctx->Stopped()) return false;
+    --*budget_left;
+    const int n = ctx->space().size();
+    Eigen::VectorXd u(n);
+    for (int i = 0; i < n; ++i) u[i] = std::clamp(params[0][i], 0.0, 1.0);
+    const Evaluation& e = ctx->Evaluate(u);
+    if (static_cast<int>(e.residuals.size()) != m || !std::isfinite(e.cost)) return false;
+    for (int i = 0; i < m; ++i) residuals[i] = e.residuals[static_cast<std::size_t>(i)];
+    return true;
+  }
+};
+
+void RunCeresStage(StartContext* ctx, int budget, StageResult* r) {
+  if (!ctx->has_best()) {
+    r->termination = "NO_START_POINT";
+    return;
+  }
+  const Evaluation start = ctx->best();
+  const Eigen::VectorXd u0 = ctx->best_u();
+  const int m = static_cast<int>(start.residuals.size());
+  if (m == 0) {
+    r->termination = "NO_RESIDUALS";
+    return;
+  }
+  const int n = ctx->space().size();
+  int budget_left = budget;
+  std::vector<double> u(u0.data(), u0.data() + n);
+  ceres::NumericDiffOptions diff;
+  diff.relative_step_size = 1e-4;  // u is O(1): steps of ~1e-4 keep central differences O(1e-8)
+  auto* cost = new ceres::DynamicNumericDiffCostFunction<CeresResiduals, ceres::CENTRAL>(
+      new CeresResiduals{ctx, m, &budget_left}, ceres::TAKE_OWNERSHIP, diff);
+  cost->AddParameterBlock(n);
+  cost->SetNumResiduals(m);
+  ceres::Problem problem;
+  problem.AddResidualBlock(cost, nullptr, u.data());
+  for (int i = 0; i < n; ++i) {
+    problem.SetParameterLowerBound(u.data(), i, 0.0);
+    problem.SetParameterUpperBound(u.data(), i, 1.0);
+  }
+  ceres::Solver::Options options;
+  options.max_num_iterations = std::max(1, budget / (2 * n + 1));
+  options.num_threads = 1;
+  options.logging_type = ceres::SILENT;
+  options.minimizer_progress_to_stdout = false;
+  ceres::Solver::Summary summary;
+  ceres::Solve(options, &problem, &summary);
+  r->termination = std::string("CERES_") + ceres::TerminationTypeToString(summary.termination_type);
+  // Keep the refined point only if it improves the objective and stays feasible: evaluate it
+  // (the best-so-far bookkeeping in Evaluate() does the keeping).
+  Eigen::VectorXd uf(n);
+  for (int i = 0; i < n; ++i) uf[i] = std::clamp(u[static_cast<std::size_t>(i)], 0.0, 1.0);
+  if (!ctx->Stopped()) ctx->Evaluate(uf);
+}
+
+}  // namespace
+
+bool Better(const Evaluation& a, const Evaluation& b) {
+  if (a.feasible != b.feasible) return a.feasible;
+  if (a.feasible) return a.cost < b.cost;
+  const double va = Violation(a), vb = Violation(b);
+  if (va != vb) return va < vb;
+  return a.cost < b.cost;
+}
+
+std::vector<std::string> SupportedAlgorithms() {
+  std::vector<std::string> names;
+  for (const auto& a : Algorithms()) names.emplace_back(a.name);
+  names.emplace_back("ceres");
+  return names;
+}
+
+std::vector<ValidationError> TunerOptions::Validate(const std::string& prefix) const {
+  std::vector<ValidationError> errors;
+  if (stages.empty()) errors.push_back({.key_path = prefix + "stages", .message = "expected at least one stage"});
+  for (std::size_t i = 0; i < stages.size(); ++i) {
+    const std::string p = prefix + "stages[" + std::to_string(i) + "]";
+    if (stages[i].algorithm != "ceres" && FindAlgorithm(stages[i].algorithm) == nullptr) {
+      std::string valid;
+      for (const auto& n : SupportedAlgorithms()) valid += (valid.empty() ? "" : ", ") + n;
+      errors.push_back({.key_path = p + ".algorithm",
+                        .message = "unknown algorithm '" + stages[i].algorithm +
+                                   "'; valid choices are: " + valid});
+    }
+    if (stages[i].evaluations <= 0) {
+      errors.push_back({.key_path = p + ".evaluations", .message = "expected a budget > 0"});
+    }
+  }
+  if (starts <= 0) errors.push_back({.key_path = prefix + "starts", .message = "expected starts > 0"});
+  if (threads < 0) errors.push_back({.key_path = prefix + "threads", .message = "expected threads >= 0"});
+  if (!(xtol_rel > 0.0)) errors.push_back({.key_path = prefix + "xtol_rel", .message = "expected > 0"});
+  return errors;
+}
+
+TuneSummary Tune(const ObjectiveFn& objective, const SearchSpace& space, const Eigen::VectorXd& x0,
+                 const TunerOptions& options, EvaluationLog* log, const std::atomic<bool>* stop,
+                 const ProgressFn& progress) {
+  QUADTUNE_DEMAND(options.Validate("").empty());
+  QUADTUNE_DEMAND(x0.size() == space.size());
+  Shared shared{objective, space, log, stop, progress};
+  const int starts = options.starts;
+  std::vector<int> per_start(options.stages.size());
+  for (std::size_t s = 0; s < options.stages.size(); ++s) {
+    per_start[s] = (options.stages[s].evaluations + starts - 1) / starts;
+    shared.budget += per_start[s] * starts;
+  }
+  const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
+  TuneSummary summary;
+  summary.threads = threads;
+  summary.starts.resize(static_cast<std::size_t>(starts));
+  std::vector<std::vector<EvaluationRecord>> histories(static_cast<std::size_t>(starts));
+  // The initial point, evaluated once (start -1), seeds every start's local stages.
+  StartResult initial_result;
+  StageResult initial_stage{.algorithm = "initial"};
+  StartContext initial(&shared, -1, true, &initial_result);
+  initial.BeginStage(-1, &initial_stage);
+  const Eigen::VectorXd u0 = space.ToUnit(x0);
+  initial.Evaluate(u0);
+  const Evaluation initial_eval = initial.best();
+  const int n_constraints = static_cast<int>(initial_eval.constraints.size());
+  // Parallel over starts when there are several; otherwise the objective may use the threads.
+  const bool parallel_starts = starts > 1 && threads > 1;
+#pragma omp parallel for schedule(static, 1) num_threads(parallel_starts ? threads : 1)
+  for (int i = 0; i < starts; ++i) {
+    StartResult& result = summary.starts[static_cast<std::size_t>(i)];
+    result.seed = SplitSeed(options.seed, static_cast<std::uint64_t>(i));
+    StartContext ctx(&shared, i, !parallel_starts, &result);
+    result.stages.resize(options.stages.size());
+    for (std::size_t s = 0; s < options.stages.size(); ++s) {
+      StageResult& r = result.stages[s];
+      r.algorithm = options.stages[s].algorithm;
+      ctx.BeginStage(static_cast<int>(s), &r);
+      if (s == 0 || !ctx.has_best()) {
+        // Local stages start from the initial point until the start has a best of its own.
+        if (!ctx.has_best()) ctx.Evaluate(u0);
+      }
+      if (ctx.Stopped()) {
+        r.termination = "FORCED_STOP";
+        continue;
+      }
+      if (r.algorithm == "ceres") {
+        RunCeresStage(&ctx, per_start[s], &r);
+      } else {
+        RunNloptStage(&ctx, *FindAlgorithm(r.algorithm), per_start[s], options.xtol_rel,
+                      SplitSeed(result.seed, s), n_constraints, &r);
+      }
+    }
+    result.best_u = ctx.best_u();
+    result.best_cost = ctx.best().cost;
+    result.feasible = ctx.best().feasible;
+    histories[static_cast<std::size_t>(i)] = std::move(ctx.history());
+  }
+  // Serial reductions in start order.
+  summary.history = std::move(initial.history());
+  for (auto& h : histories) {
+    for (auto& rec : h) summary.history.push_back(std::move(rec));
+  }
+  Evaluation best = initial_eval;
+  summary.best_u = u0;
+  summary.evaluations = 1;
+  summary.replayed = initial_result.replayed;
+  summary.stages.resize(options.stages.size());
+  for (std::size_t s = 0; s < options.stages.size(); ++s) summary.stages[s].algorithm = options.stages[s].algorithm;
+  for (const StartResult& r : summary.starts) {
+    summary.evaluations += r.evaluations;
+    summary.replayed += r.replayed;
+    for (std::size_t s = 0; s < r.stages.size(); ++s) {
+      StageResult& agg = summary.stages[s];
+      agg.evaluations += r.stages[s].evaluations;
+      if (r.stages[s].best_cost < agg.best_cost || agg.termination == "not_run") {
+        agg.best_cost = std::min(agg.best_cost, r.stages[s].best_cost);
+        agg.termination = r.stages[s].termination;
+      }
+    }
+  }
+  for (const auto& rec : summary.history) {
+    if (Better(rec.evaluation, best)) {
+      best = rec.evaluation;
+      summary.best_u = rec.u;
+    }
+  }
+  summary.best_cost = best.cost;
+  summary.feasible = best.feasible;
+  summary.best_x = space.ToPhysical(summary.best_u);
+  summary.interrupted = stop != nullptr && stop->load();
+  return summary;
+}
+
+}  // namespace quadtune::tune
