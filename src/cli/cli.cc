@@ -26,7 +26,10 @@ int RunCli(int argc, const char* const* argv, std::ostream& out, std::ostream& e
   Context ctx{out, err, nullptr, ""};
   for (int i = 0; i < argc; ++i) ctx.command_line += (i ? " " : "") + std::string(argv[i]);
   AddSimulateCommand(app, ctx);
+  AddVerifyCommand(app, ctx);
+  AddCheckCertificateCommand(app, ctx);
   AddCheckCommand(app, ctx);
+  AddTuneCommand(app, ctx);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

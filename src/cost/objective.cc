@@ -69,11 +69,16 @@ ScenarioOutcome EvaluateScenario(const model::Airframe& airframe,
   RunOutput run = RunScenario(airframe, controller, scenario, simulation, m, 0);
   ScenarioOutcome out;
   out.scenario = scenario.name;
-  if (run.metrics.status == "ok" && !run.metrics.steady_errors.empty()) {
-    const double scale = 1.0 / std::sqrt(static_cast<double>(run.metrics.steady_errors.size()));
-    out.residuals.reserve(3 * run.metrics.steady_errors.size());
-    for (const auto& e : run.metrics.steady_errors) {
-      for (int i = 0; i < 3; ++i) out.residuals.push_back(scale * e[i]);
+  const auto& errors = run.metrics.steady_errors;
+  if (run.metrics.status == "ok" && !errors.empty()) {
+    // Every stride-th sample, at most kMaxResidualSamples, scaled by 1/sqrt(count) so that
+    // |r|^2 is the mean square error on that grid (~ rmse^2).
+    const std::size_t stride = (errors.size() + kMaxResidualSamples - 1) / kMaxResidualSamples;
+    const std::size_t count = (errors.size() + stride - 1) / stride;
+    const double scale = 1.0 / std::sqrt(static_cast<double>(count));
+    out.residuals.reserve(3 * count);
+    for (std::size_t k = 0; k < errors.size(); k += stride) {
+      for (int i = 0; i < 3; ++i) out.residuals.push_back(scale * errors[k][i]);
     }
   }
   run.metrics.steady_errors.clear();

@@ -18,6 +18,9 @@ namespace quadtune::cost {
 /// that optimisers keep working and see the failure as very bad.
 inline constexpr double kFailurePenalty = 1e6;
 
+/// Residual samples per scenario for least squares (decimated steady-state errors).
+inline constexpr std::size_t kMaxResidualSamples = 500;
+
 struct Goal {
   std::string metric;   ///< A key of GoalMetricNames().
   double target = 1.0;  ///< > 0, in the metric's unit.
@@ -49,7 +52,7 @@ struct ObjectiveOptions {
 struct ScenarioOutcome {
   std::string scenario;
   Metrics metrics;
-  std::vector<double> residuals;  ///< Steady e_p samples scaled so 0.5|r|^2 = 0.5 rmse^2.
+  std::vector<double> residuals;  ///< Decimated steady e_p samples, |r|^2 ~ rmse^2.
 };
 
 struct GoalValue {

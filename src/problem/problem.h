@@ -6,11 +6,15 @@
 #include <string>
 #include <vector>
 
+#include "certify/options.h"
 #include "control/controller_spec.h"
 #include "cost/metrics.h"
+#include "cost/objective.h"
 #include "model/airframe.h"
 #include "scenario/scenario.h"
 #include "sim/simulate.h"
+#include "tune/search_space.h"
+#include "tune/tuner.h"
 
 namespace quadtune::problem {
 
@@ -23,6 +27,15 @@ struct OutputOptions {
   bool operator==(const OutputOptions&) const = default;
 };
 
+/// The optional `tuning:` section: what `quadtune tune` searches, and how.
+struct TuningSpec {
+  bool present = false;
+  std::vector<tune::Parameter> parameters;  ///< The search space.
+  cost::ObjectiveOptions objective;         ///< Goals.
+  tune::TunerOptions tuner;                 ///< Stages, starts, seed.
+  bool operator==(const TuningSpec&) const = default;
+};
+
 struct Problem {
   std::string name;
   std::string description;
@@ -33,11 +46,13 @@ struct Problem {
   cost::MetricsOptions metrics;
   OutputOptions output;
   std::vector<scenario::Scenario> scenarios;
+  TuningSpec tuning;  ///< The optional `tuning:` section (quadtune tune).
+  certify::CertifyOptions certify;  ///< The optional `certify:` section (quadtune verify).
 
   bool operator==(const Problem& o) const {
     return name == o.name && description == o.description && airframe == o.airframe &&
            controller == o.controller && simulation == o.simulation && metrics == o.metrics &&
-           output == o.output && scenarios == o.scenarios;
+           output == o.output && scenarios == o.scenarios && tuning == o.tuning && certify == o.certify;
   }
 };
 

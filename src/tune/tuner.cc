@@ -92,8 +92,11 @@ class StartContext {
     std::optional<Evaluation> replay;
     if (s_->log != nullptr) replay = s_->log->Replay(start_, index_, u);
     Evaluation e = replay ? std::move(*replay) : s_->objective(s_->space.ToPhysical(u), parallel_ok_);
+    // Residuals are kept (in the journal too) only where the Ceres stage needs them.
     EvaluationRecord rec{start_, index_, stage_, u, e};
+    if (!keep_residuals_) rec.evaluation.residuals.clear();
     if (!replay && s_->log != nullptr) s_->log->Record(rec);
+    rec.evaluation.residuals.clear();  // the history never holds them (memory)
     if (replay) ++result_->replayed;
     ++index_;
     ++result_->evaluations;
@@ -119,6 +122,8 @@ class StartContext {
   void BeginStage(int stage, StageResult* r) {
     stage_ = stage;
     stage_result_ = r;
+    keep_residuals_ = r->algorithm == "ceres";
+    cache_.clear();
   }
   int start() const { return start_; }
   const Evaluation& best() const { return best_; }
@@ -136,6 +141,7 @@ class StartContext {
   int index_ = 0;
   int stage_ = -1;
   bool first_ = true;
+  bool keep_residuals_ = false;
   Evaluation best_;
   Eigen::VectorXd best_u_;
   std::vector<std::pair<Eigen::VectorXd, Evaluation>> cache_;
@@ -232,9 +238,10 @@ void RunCeresStage(StartContext* ctx, int budget, StageResult* r) {
     r->termination = "NO_START_POINT";
     return;
   }
-  const Evaluation start = ctx->best();
+  // Re-evaluate the start point in this stage: it brings the residuals (earlier stages drop
+  // them) and makes the stage replayable from the journal alone.
   const Eigen::VectorXd u0 = ctx->best_u();
-  const int m = static_cast<int>(start.residuals.size());
+  const int m = static_cast<int>(ctx->Evaluate(u0).residuals.size());
   if (m == 0) {
     r->termination = "NO_RESIDUALS";
     return;
@@ -254,7 +261,24 @@ void RunCeresStage(StartContext* ctx, int budget, StageResult* r) {
     problem.SetParameterLowerBound(u.data(), i, 0.0);
     problem.SetParameterUpperBound(u.data(), i, 1.0);
   }
+  // Stop before the budget runs out mid-iteration: one iteration costs a residual and a
+  // central-difference Jacobian, 2n + 1 evaluations.
+  struct BudgetCallback : ceres::IterationCallback {
+    const int* left;
+    int per_iteration;
+    const StartContext* ctx;
+    ceres::CallbackReturnType operator()(const ceres::IterationSummary&) override {
+      return (*left < per_iteration || ctx->Stopped()) ? ceres::SOLVER_TERMINATE_SUCCESSFULLY
+                                                       : ceres::SOLVER_CONTINUE;
+    }
+  } callback;
+  callback.left = &budget_left;
+  callback.per_iteration = 2 * n + 1;
+  callback.ctx = ctx;
+  static std::once_flag quiet_glog;
+  std::call_once(quiet_glog, [] { FLAGS_minloglevel = 3; });  // Ceres logs through glog
   ceres::Solver::Options options;
+  options.callbacks.push_back(&callback);
   options.max_num_iterations = std::max(1, budget / (2 * n + 1));
   options.num_threads = 1;
   options.logging_type = ceres::SILENT;

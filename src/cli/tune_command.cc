@@ -1,0 +1,329 @@
+// quadtune tune PROBLEM [--out DIR] [--threads N] [--budget N] [--seed S] [--resume] [--quiet]
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <sstream>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "cli/commands.h"
+#include "report/metrics_json.h"
+#include "report/output_dir.h"
+#include "tune/journal.h"
+#include "tune/problem_objective.h"
+
+namespace quadtune::cli {
+
+namespace {
+
+using nlohmann::ordered_json;
+
+struct TuneArgs {
+  std::string problem_file;
+  std::string gains_file;
+  std::string out_dir = "out/tune";
+  int threads = 0;
+  long long budget = 0;
+  long long seed = -1;
+  bool resume = false;
+  bool quiet = false;
+};
+
+std::atomic<bool> g_stop{false};
+extern "C" void OnSigint(int) { g_stop.store(true); }
+
+std::uint64_t Fnv1a(const std::string& s) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : s) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+ordered_json Num(double v) { return std::isfinite(v) ? ordered_json(v) : ordered_json(nullptr); }
+
+ordered_json GainsJson(const control::ControllerSpec& spec) {
+  control::ControllerSpec copy = spec;
+  ordered_json j;
+  for (const auto& b : control::GainBlocks(&copy)) {
+    if (b.size == 1) {
+      j[b.name] = b.data[0];
+    } else {
+      j[b.name] = std::vector<double>(b.data, b.data + b.size);
+    }
+  }
+  return j;
+}
+
+ordered_json StageJson(const tune::StageResult& s) {
+  return {{"algorithm", s.algorithm},
+          {"evaluations", s.evaluations},
+          {"termination", s.termination},
+          {"best_cost", Num(s.best_cost)}};
+}
+
+/// Feasible, non-dominated evaluations on (rmse, peak torque, peak thrust); sorted by rmse.
+std::vector<const tune::EvaluationRecord*> Pareto(const std::vector<tune::EvaluationRecord>& h) {
+  std::vector<const tune::EvaluationRecord*> front;
+  for (const auto& a : h) {
+    if (!a.evaluation.feasible || a.evaluation.pareto.size() != 3) continue;
+    bool dominated = false;
+    for (const auto& b : h) {
+      if (!b.evaluation.feasible || b.evaluation.pareto.size() != 3 || &a == &b) continue;
+      bool all_le = true, any_lt = false;
+      for (int k = 0; k < 3; ++k) {
+        all_le = all_le && b.evaluation.pareto[k] <= a.evaluation.pareto[k];
+        any_lt = any_lt || b.evaluation.pareto[k] < a.evaluation.pareto[k];
+      }
+      if (all_le && any_lt) {
+        dominated = true;
+        break;
+      }
+    }
+    bool duplicate = false;
+    for (const auto* f : front) duplicate = duplicate || f->evaluation.pareto == a.evaluation.pareto;
+    if (!dominated && !duplicate) front.push_back(&a);
+  }
+  std::stable_sort(front.begin(), front.end(), [](const auto* a, const auto* b) {
+    return a->evaluation.pareto[0] < b->evaluation.pareto[0];
+  });
+  return front;
+}
+
+int RunTune(const TuneArgs& a, Context& ctx) {
+  problem::Problem p = LoadProblemWithGains(a.problem_file, a.gains_file);
+  if (!p.tuning.present) {
+    throw InputError(a.problem_file + ": tuning: missing section; `quadtune tune` needs "
+                     "tuning: {gains, goals, stages} (see problems/ha_park_2022_tune.yaml)");
+  }
+  tune::TunerOptions options = p.tuning.tuner;
+  if (a.threads < 0) throw InputError("--threads: expected a number >= 0");
+  options.threads = a.threads;
+  if (a.seed >= 0) options.seed = static_cast<std::uint64_t>(a.seed);
+  if (a.budget < 0) throw InputError("--budget: expected a number of evaluations > 0");
+  if (a.budget > 0) {
+    long long total = 0;
+    for (const auto& s : options.stages) total += s.evaluations;
+    const long long fixed = 1 + options.starts * static_cast<long long>(options.stages.size());
+    if (a.budget <= fixed) {
+      throw InputError("--budget: expected more than " + std::to_string(fixed) +
+                       " evaluations (one per stage and start, plus the initial point)");
+    }
+    const double factor = static_cast<double>(a.budget - fixed) / static_cast<double>(total);
+    for (auto& s : options.stages) {
+      s.evaluations = std::max(1, static_cast<int>(std::floor(s.evaluations * factor)));
+    }
+  }
+  const tune::SearchSpace space(p.tuning.parameters);
+  const Eigen::VectorXd x0 = space.Extract(p.controller);
+  for (int i = 0; i < space.size(); ++i) {
+    const auto& q = space.parameters()[static_cast<std::size_t>(i)];
+    if (x0[i] < q.min || x0[i] > q.max) {
+      throw InputError(p.source_file + ": tuning.gains." + q.block + ": the initial value " +
+                       std::to_string(x0[i]) + " of " + q.name + " lies outside [" +
+                       std::to_string(q.min) + ", " + std::to_string(q.max) + "]");
+    }
+  }
+  cost::ObjectiveProblem objective{p.airframe, p.scenarios, p.simulation, p.metrics,
+                                   p.tuning.objective};
+  const tune::ObjectiveFn fn = tune::MakeProblemObjective(objective, p.controller, space);
+
+  report::OutputDir dir(a.out_dir);
+  std::ostringstream fp;
+  fp << problem::SaveProblemString(p) << "seed " << options.seed << " starts " << options.starts;
+  for (const auto& s : options.stages) fp << " " << s.algorithm << ":" << s.evaluations;
+  char fingerprint[32];
+  std::snprintf(fingerprint, sizeof fingerprint, "%016llx",
+                static_cast<unsigned long long>(Fnv1a(fp.str())));
+  tune::JsonlJournal journal(dir.File("journal.jsonl"), a.resume, fingerprint);
+
+  // Progress: a rewritten line on a terminal, a plain line per tenth of the budget otherwise.
+  const bool tty = ::isatty(::fileno(stderr)) != 0;
+  const auto t_start = std::chrono::steady_clock::now();
+  int last_tenth = -1;
+  tune::ProgressFn progress = [&](const tune::Progress& pr) {
+    if (a.quiet) return;
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+    const double rate = pr.evaluations / std::max(elapsed, 1e-9);
+    const double eta = (pr.budget - pr.evaluations) / std::max(rate, 1e-9);
+    const int tenth = pr.budget > 0 ? 10 * pr.evaluations / pr.budget : 0;
+    if (!tty && tenth == last_tenth) return;
+    last_tenth = tenth;
+    std::fprintf(stderr, "%s[%s] evaluations %d/%d  best %.6g  %.1f/s  ETA %.0f s%s",
+                 tty ? "\r" : "", pr.stage.c_str(), pr.evaluations, pr.budget, pr.best_cost, rate,
+                 std::max(0.0, eta), tty ? "   " : "\n");
+  };
+  g_stop.store(false);
+  auto previous = std::signal(SIGINT, OnSigint);
+  tune::TuneSummary summary = tune::Tune(fn, space, x0, options, &journal, &g_stop, progress);
+  std::signal(SIGINT, previous);
+  if (!a.quiet && tty) std::fprintf(stderr, "\n");
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+
+  // The tuned gains, and both gain sets evaluated once more for the goal comparison.
+  control::ControllerSpec best = p.controller;
+  space.Apply(summary.best_x, &best);
+  cost::ObjectiveResult tuned_full, initial_full;
+  const tune::Evaluation tuned_eval = tune::EvaluateGains(objective, best, true, &tuned_full);
+  const tune::Evaluation initial_eval =
+      tune::EvaluateGains(objective, p.controller, true, &initial_full);
+
+  ordered_json j;
+  j["problem"] = p.name;
+  j["version"] = QUADTUNE_VERSION;
+  j["controller"] = p.controller.type;
+  j["seed"] = options.seed;
+  j["threads"] = summary.threads;
+  j["wall_seconds"] = wall;
+  j["evaluations"] = summary.evaluations;
+  j["replayed_from_journal"] = summary.replayed;
+  j["interrupted"] = summary.interrupted;
+  j["stages"] = ordered_json::array();
+  for (const auto& s : summary.stages) j["stages"].push_back(StageJson(s));
+  j["best_cost"] = Num(summary.best_cost);
+  j["initial_cost"] = Num(initial_eval.cost);
+  j["feasible"] = summary.feasible;
+  j["certified"] = nullptr;  // `quadtune verify --gains DIR/gains.yaml` certifies
+  j["best_gains"] = GainsJson(best);
+  j["initial_gains"] = GainsJson(p.controller);
+  ordered_json goals = ordered_json::array();
+  for (std::size_t i = 0; i < tuned_full.goals.size(); ++i) {
+    const auto& g = tuned_full.goals[i];
+    const auto& g0 = initial_full.goals[i];
+    goals.push_back({{"metric", g.metric},
+                     {"target", g.target},
+                     {"hard", g.hard},
+                     {"initial", Num(g0.value)},
+                     {"tuned", Num(g.value)},
+                     {"initial_normalized", Num(g0.normalized)},
+                     {"tuned_normalized", Num(g.normalized)},
+                     {"margin", Num(1.0 - g.normalized)},
+                     {"met", g.met}});
+  }
+  j["goals"] = goals;
+  ordered_json structural = ordered_json::array();
+  const auto names = tune::StructuralConstraintNames(best);
+  const auto values = tune::StructuralConstraints(best);
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    structural.push_back({{"name", names[i]}, {"g", values[i]}, {"holds", values[i] < 0.0}});
+  }
+  j["theorem_structural_conditions"] = structural;
+  ordered_json params = ordered_json::array();
+  for (int i = 0; i < space.size(); ++i) {
+    const auto& q = space.parameters()[static_cast<std::size_t>(i)];
+    const double x = summary.best_x[i];
+    const double tol = 1e-6 * (q.max - q.min);
+    params.push_back({{"name", q.name},
+                      {"min", q.min},
+                      {"max", q.max},
+                      {"scale", q.log ? "log" : "linear"},
+                      {"initial", x0[i]},
+                      {"tuned", x},
+                      {"at_bound", x <= q.min + tol || x >= q.max - tol}});
+  }
+  j["parameters"] = params;
+  ordered_json starts = ordered_json::array();
+  for (const auto& s : summary.starts) {
+    ordered_json st = {{"seed", s.seed},
+                       {"evaluations", s.evaluations},
+                       {"best_cost", Num(s.best_cost)},
+                       {"feasible", s.feasible},
+                       {"stages", ordered_json::array()}};
+    for (const auto& r : s.stages) st["stages"].push_back(StageJson(r));
+    starts.push_back(st);
+  }
+  j["starts"] = starts;
+  ordered_json pareto = ordered_json::array();
+  for (const auto* r : Pareto(summary.history)) {
+    control::ControllerSpec spec = p.controller;
+    space.Apply(space.ToPhysical(r->u), &spec);
+    pareto.push_back({{"rmse_steady", r->evaluation.pareto[0]},
+                      {"torque_abs_max", r->evaluation.pareto[1]},
+                      {"thrust_max", r->evaluation.pareto[2]},
+                      {"cost", Num(r->evaluation.cost)},
+                      {"gains", GainsJson(spec)}});
+  }
+  j["pareto"] = pareto;
+  ordered_json convergence = ordered_json::array();
+  double best_so_far = std::numeric_limits<double>::infinity();
+  for (const auto& r : summary.history) {
+    if (r.evaluation.feasible && r.evaluation.cost < best_so_far) {
+      best_so_far = r.evaluation.cost;
+      convergence.push_back({{"start", r.start}, {"index", r.index}, {"stage", r.stage},
+                             {"best_cost", best_so_far}});
+    }
+  }
+  j["convergence"] = convergence;
+
+  std::vector<report::ScenarioMetrics> runs;
+  for (const auto& s : tuned_full.scenarios) runs.push_back({s.scenario, s.metrics, 0, 0});
+  dir.Stage("tune.json", j.dump(2) + "\n");
+  dir.Stage("gains.yaml", "# Tuned by quadtune " QUADTUNE_VERSION " from " + p.source_file +
+                              "\n" + problem::SaveGainsString(best));
+  dir.Stage("metrics.json", report::MetricsJson(p.name, best.type, runs));
+  problem::Problem tuned_problem = p;
+  tuned_problem.controller = best;
+  dir.Stage("problem.yaml", problem::SaveProblemString(tuned_problem));
+  dir.Commit();
+
+  ctx.out << "quadtune tune " << p.name << ": " << summary.evaluations << " evaluations ("
+          << summary.replayed << " from the journal), " << summary.threads << " threads, "
+          << wall << " s" << (summary.interrupted ? ", INTERRUPTED (resume with --resume)" : "")
+          << "\n";
+  for (const auto& s : summary.stages) {
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "  stage %-14s %6d evaluations  best %.6g  (%s)\n",
+                  s.algorithm.c_str(), s.evaluations, s.best_cost, s.termination.c_str());
+    ctx.out << buf;
+  }
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "  cost %.6g -> %.6g (%s)\n", initial_eval.cost,
+                summary.best_cost, summary.feasible ? "feasible" : "NOT FEASIBLE");
+  ctx.out << buf;
+  for (std::size_t i = 0; i < tuned_full.goals.size(); ++i) {
+    const auto& g = tuned_full.goals[i];
+    std::snprintf(buf, sizeof buf, "  %-4s %-24s %.6g -> %.6g (target %.4g)%s\n",
+                  g.hard ? "hard" : "soft", g.metric.c_str(), initial_full.goals[i].value,
+                  g.value, g.target, g.met ? "" : "  NOT MET");
+    ctx.out << buf;
+  }
+  ctx.out << "wrote " << dir.File("tune.json") << ", " << dir.File("gains.yaml") << "\n";
+  return summary.interrupted ? 130 : kExitOk;
+}
+
+}  // namespace
+
+void AddTuneCommand(CLI::App& app, Context& ctx) {
+  auto args = std::make_shared<TuneArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "tune",
+      "Tune the gains of PROBLEM's controller: the stages of its tuning: section (NLopt global\n"
+      "and local algorithms, then Ceres) from seeded starts, minimising the soft goals subject\n"
+      "to the hard goals and the structural conditions of Theorem 1. Writes DIR/tune.json,\n"
+      "DIR/gains.yaml (for simulate/verify --gains), DIR/metrics.json, DIR/problem.yaml and the\n"
+      "append-only DIR/journal.jsonl. Ctrl-C stops and writes the best so far (exit code 130).");
+  cmd->add_option("PROBLEM", args->problem_file, "Problem file with a tuning: section")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--gains", args->gains_file, "Start from these gains instead of the problem's")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--out", args->out_dir, "Run directory")->capture_default_str();
+  cmd->add_option("--threads", args->threads, "Threads (0: all cores); results do not depend on it")
+      ->capture_default_str();
+  cmd->add_option("--budget", args->budget,
+                  "Most closed-loop evaluations in all (stages scaled to fit); 0: the problem's");
+  cmd->add_option("--seed", args->seed, "Seed of every random choice (default: the problem's)");
+  cmd->add_flag("--resume", args->resume,
+                "Continue the interrupted run in --out from its journal (same problem and seed)");
+  cmd->add_flag("--quiet", args->quiet, "No progress output");
+  cmd->callback([&ctx, args] { ctx.action = [&ctx, args] { return RunTune(*args, ctx); }; });
+}
+
+}  // namespace quadtune::cli

@@ -1,0 +1,174 @@
+#include "problem/tuning_section.h"
+
+#include <algorithm>
+#include <cstdio>
+
+namespace quadtune::problem::internal {
+
+namespace {
+std::string Num(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+}  // namespace
+
+void ReadTuning(YamlReader& r, const YAML::Node& n, const std::string& path,
+                const ControllerSpec& controller, TuningSpec* t) {
+  if (!r.ExpectMap(n, path,
+                   {"gains", "goals", "aggregate", "scenarios", "starts", "seed", "xtol_rel",
+                    "stages"},
+                   {"gains", "goals", "stages"})) {
+    return;
+  }
+  t->present = true;
+  ControllerSpec copy = controller;
+  const std::vector<control::GainBlock> blocks = control::GainBlocks(&copy);
+  // gains: {NAME: {min, max, scale: linear|log, tie: all|xy|none}}
+  const YAML::Node gains = n["gains"];
+  const std::string gp = path + ".gains";
+  std::vector<std::string> block_names;
+  for (const auto& b : blocks) block_names.push_back(b.name);
+  if (gains.IsMap()) {
+    for (auto it = gains.begin(); it != gains.end(); ++it) {
+      const std::string name = it->first.Scalar();
+      const std::string p = gp + "." + name;
+      const control::GainBlock* block = nullptr;
+      for (const auto& b : blocks)
+        if (b.name == name) block = &b;
+      if (block == nullptr) {
+        std::string valid;
+        for (const auto& b : block_names) valid += (valid.empty() ? "" : ", ") + b;
+        r.Error(it->first, p, "no such gain in controller '" + controller.type +
+                                  "'; valid choices are: " + valid);
+        continue;
+      }
+      if (!r.ExpectMap(it->second, p, {"min", "max", "scale", "tie"}, {"min", "max"})) continue;
+      tune::Parameter base;
+      base.block = name;
+      r.ReadDouble(it->second, p, "min", &base.min);
+      r.ReadDouble(it->second, p, "max", &base.max);
+      std::string scale = "linear", tie = "all";
+      r.ReadString(it->second, p, "scale", &scale);
+      r.ReadString(it->second, p, "tie", &tie);
+      if (scale != "linear" && scale != "log") {
+        r.Error(it->second["scale"], p + ".scale", "expected 'linear' or 'log', got '" + scale + "'");
+      }
+      base.log = scale == "log";
+      std::vector<std::vector<int>> groups;
+      if (tie == "all") {
+        groups.emplace_back();
+        for (int c = 0; c < block->size; ++c) groups.back().push_back(c);
+      } else if (tie == "none") {
+        for (int c = 0; c < block->size; ++c) groups.push_back({c});
+      } else if (tie == "xy" && block->size == 3) {
+        groups = {{0, 1}, {2}};
+      } else {
+        r.Error(it->second["tie"], p + ".tie",
+                "expected 'all', 'none' or (for 3-vectors) 'xy', got '" + tie + "'");
+        continue;
+      }
+      for (const auto& g : groups) {
+        tune::Parameter q = base;
+        q.components = g;
+        q.name = name;
+        if (static_cast<int>(g.size()) != block->size) {
+          q.name += "[";
+          for (std::size_t i = 0; i < g.size(); ++i) q.name += (i ? "," : "") + std::to_string(g[i]);
+          q.name += "]";
+        }
+        t->parameters.push_back(q);
+      }
+    }
+    r.AddLocated(tune::SearchSpace(t->parameters).Validate(controller, gp + "."));
+    if (t->parameters.empty()) r.Error(gains, gp, "expected at least one tuned gain");
+  } else {
+    r.Error(gains, gp, "expected a mapping of gain names to {min, max, scale, tie}");
+  }
+  // goals: [{metric, target, weight, hard}]
+  const YAML::Node goals = n["goals"];
+  if (goals.IsSequence()) {
+    for (std::size_t i = 0; i < goals.size(); ++i) {
+      const std::string p = path + ".goals[" + std::to_string(i) + "]";
+      if (!r.ExpectMap(goals[i], p, {"metric", "target", "weight", "hard"}, {"metric", "target"})) {
+        continue;
+      }
+      cost::Goal g;
+      r.ReadString(goals[i], p, "metric", &g.metric);
+      r.ReadDouble(goals[i], p, "target", &g.target);
+      r.ReadDouble(goals[i], p, "weight", &g.weight);
+      r.ReadBool(goals[i], p, "hard", &g.hard);
+      t->objective.goals.push_back(g);
+    }
+  } else {
+    r.Error(goals, path + ".goals", "expected a list of {metric, target, weight, hard}");
+  }
+  std::string s;
+  if (r.ReadString(n, path, "aggregate", &s)) {
+    if (s == "max") t->objective.aggregate = cost::Aggregate::kMax;
+    else if (s == "sum") t->objective.aggregate = cost::Aggregate::kSum;
+    else r.Error(n["aggregate"], path + ".aggregate", "expected 'max' or 'sum', got '" + s + "'");
+  }
+  if (r.ReadString(n, path, "scenarios", &s)) {
+    if (s == "worst") t->objective.over_scenarios = cost::OverScenarios::kWorst;
+    else if (s == "mean") t->objective.over_scenarios = cost::OverScenarios::kMean;
+    else r.Error(n["scenarios"], path + ".scenarios", "expected 'worst' or 'mean', got '" + s + "'");
+  }
+  r.AddLocated(t->objective.Validate(path + "."));
+  long long v = 0;
+  if (r.ReadInt(n, path, "starts", &v)) t->tuner.starts = static_cast<int>(v);
+  if (r.ReadInt(n, path, "seed", &v)) {
+    if (v < 0) r.ErrorAt(path + ".seed", "expected an integer >= 0");
+    t->tuner.seed = static_cast<std::uint64_t>(v);
+  }
+  r.ReadDouble(n, path, "xtol_rel", &t->tuner.xtol_rel);
+  const YAML::Node stages = n["stages"];
+  if (stages.IsSequence()) {
+    for (std::size_t i = 0; i < stages.size(); ++i) {
+      const std::string p = path + ".stages[" + std::to_string(i) + "]";
+      if (!r.ExpectMap(stages[i], p, {"algorithm", "evaluations"}, {"algorithm", "evaluations"})) {
+        continue;
+      }
+      tune::StageOptions st;
+      r.ReadString(stages[i], p, "algorithm", &st.algorithm);
+      long long e = 0;
+      if (r.ReadInt(stages[i], p, "evaluations", &e)) st.evaluations = static_cast<int>(e);
+      t->tuner.stages.push_back(st);
+    }
+  } else {
+    r.Error(stages, path + ".stages", "expected a list of {algorithm, evaluations}");
+  }
+  r.AddLocated(t->tuner.Validate(path + "."));
+}
+
+void WriteTuning(std::ostream& o, const TuningSpec& t) {
+  if (!t.present) return;
+  o << "tuning:\n  gains:\n";
+  // Parameters of one block share min/max/scale; write each block once with its tie.
+  std::vector<std::string> done;
+  for (const auto& p : t.parameters) {
+    if (std::find(done.begin(), done.end(), p.block) != done.end()) continue;
+    done.push_back(p.block);
+    int count = 0;
+    for (const auto& q : t.parameters) count += q.block == p.block;
+    std::string tie = "all";
+    if (count > 1) tie = (count == 2 && p.components.size() == 2) ? "xy" : "none";
+    o << "    " << p.block << ": {min: " << Num(p.min) << ", max: " << Num(p.max)
+      << ", scale: " << (p.log ? "log" : "linear") << ", tie: " << tie << "}\n";
+  }
+  o << "  goals:\n";
+  for (const auto& g : t.objective.goals) {
+    o << "    - {metric: " << g.metric << ", target: " << Num(g.target)
+      << ", weight: " << Num(g.weight) << ", hard: " << (g.hard ? "true" : "false") << "}\n";
+  }
+  o << "  aggregate: " << (t.objective.aggregate == cost::Aggregate::kMax ? "max" : "sum") << "\n";
+  o << "  scenarios: "
+    << (t.objective.over_scenarios == cost::OverScenarios::kWorst ? "worst" : "mean") << "\n";
+  o << "  starts: " << t.tuner.starts << "\n  seed: " << t.tuner.seed
+    << "\n  xtol_rel: " << Num(t.tuner.xtol_rel) << "\n  stages:\n";
+  for (const auto& s : t.tuner.stages) {
+    o << "    - {algorithm: " << s.algorithm << ", evaluations: " << s.evaluations << "}\n";
+  }
+}
+
+}  // namespace quadtune::problem::internal

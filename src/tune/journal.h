@@ -1,0 +1,40 @@
+// Journal: the append-only record of a tuning run (journal.jsonl, one JSON object per
+// evaluation, flushed as each completes). A resumed run answers every recorded evaluation from
+// it instead of simulating, so an interrupted run continues without losing or repeating one;
+// a torn last line (a killed process) is ignored.
+#pragma once
+
+#include <cstdio>
+#include <map>
+#include <mutex>
+#include <string>
+
+#include "tune/tuner.h"
+
+namespace quadtune::tune {
+
+class JsonlJournal final : public EvaluationLog {
+ public:
+  /// Opens `path` for appending. With `resume`, first reads the records already there (the
+  /// file must exist); without, the file is truncated. `fingerprint` identifies the run (problem,
+  /// seed, stages); resuming a journal with another fingerprint is an InputError.
+  JsonlJournal(std::string path, bool resume, const std::string& fingerprint);
+  ~JsonlJournal() override;
+  JsonlJournal(const JsonlJournal&) = delete;
+  JsonlJournal& operator=(const JsonlJournal&) = delete;
+
+  std::optional<Evaluation> Replay(int start, int index, const Eigen::VectorXd& u) override;
+  void Record(const EvaluationRecord& record) override;
+
+  [[nodiscard]] int loaded() const { return static_cast<int>(records_.size()); }
+  [[nodiscard]] int torn_lines() const { return torn_; }
+
+ private:
+  std::string path_;
+  std::FILE* file_ = nullptr;
+  std::mutex mutex_;
+  std::map<std::pair<int, int>, EvaluationRecord> records_;
+  int torn_ = 0;
+};
+
+}  // namespace quadtune::tune

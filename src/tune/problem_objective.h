@@ -1,0 +1,29 @@
+// The tuning objective of a problem: gains from the search vector, every scenario simulated
+// (in parallel when allowed), goals aggregated, and the structural conditions of Theorem 1
+// (K1, K2, L1, L2 > 1/2, K3 > 0 for DOB-DSC) added as hard constraints.
+#pragma once
+
+#include "control/controller_spec.h"
+#include "cost/objective.h"
+#include "tune/search_space.h"
+#include "tune/tuner.h"
+
+namespace quadtune::tune {
+
+/// Constraints g <= 0 of the structural conditions of Theorem 1 on `spec`'s gains:
+/// 1/2 - K1_i, 1/2 - K2_i, -K3_i, 1/2 - L1_i, 1/2 - L2_i (DOB-DSC); none for other laws.
+[[nodiscard]] std::vector<double> StructuralConstraints(const control::ControllerSpec& spec);
+[[nodiscard]] std::vector<std::string> StructuralConstraintNames(const control::ControllerSpec& spec);
+
+/// Evaluates `problem` at gains `spec` (scenarios in parallel when `parallel`), in the form
+/// the tuner needs. Thread-safe; never throws.
+[[nodiscard]] Evaluation EvaluateGains(const cost::ObjectiveProblem& problem,
+                                       const control::ControllerSpec& spec, bool parallel,
+                                       cost::ObjectiveResult* full = nullptr);
+
+/// x -> gains -> EvaluateGains.
+[[nodiscard]] ObjectiveFn MakeProblemObjective(const cost::ObjectiveProblem& problem,
+                                               const control::ControllerSpec& base,
+                                               const SearchSpace& space);
+
+}  // namespace quadtune::tune
