@@ -1,0 +1,180 @@
+// Tune()'s machinery on functions with known optima, without any simulation.
+#include "tune/tuner.h"
+
+#include <atomic>
+#include <cmath>
+#include <filesystem>
+#include <mutex>
+
+#include <gtest/gtest.h>
+
+#include "tune/journal.h"
+
+namespace quadtune::tune {
+namespace {
+
+SearchSpace Box(int n, double lo, double hi) {
+  std::vector<Parameter> p;
+  for (int i = 0; i < n; ++i) p.push_back({"x" + std::to_string(i), "K1", {0}, lo, hi, false});
+  return SearchSpace(p);
+}
+
+Evaluation Value(double f) {
+  Evaluation e;
+  e.cost = f;
+  e.feasible = true;
+  return e;
+}
+
+TunerOptions Stages(std::vector<StageOptions> stages, int starts = 1, int threads = 1) {
+  TunerOptions o;
+  o.stages = std::move(stages);
+  o.starts = starts;
+  o.threads = threads;
+  o.seed = 7;
+  o.xtol_rel = 1e-10;
+  return o;
+}
+
+// Local optimisers on smooth functions reach 1e-4 in u easily within these budgets; the
+// tolerance on x is that, scaled by the box width.
+constexpr double kOptimumTol = 1e-3;
+
+TEST(TunerTest, FindsTheMinimumOfAShiftedSphere) {
+  const Eigen::Vector3d c(1.5, -2.0, 0.25);
+  const ObjectiveFn sphere = [&](const Eigen::VectorXd& x, bool) {
+    return Value((x - c).squaredNorm());
+  };
+  const TuneSummary s = Tune(sphere, Box(3, -5, 5), Eigen::Vector3d::Zero(),
+                             Stages({{"GN_DIRECT_L", 300}, {"LN_BOBYQA", 300}}), nullptr,
+                             nullptr, nullptr);
+  EXPECT_LT((s.best_x - c).cwiseAbs().maxCoeff(), kOptimumTol);
+  EXPECT_TRUE(s.feasible);
+  EXPECT_EQ(s.stages.size(), 2u);
+  EXPECT_LE(s.evaluations, 1 + 300 + 300 + 2);  // initial point + budgets (+1 per stage start)
+}
+
+TEST(TunerTest, FindsTheMinimumOfRosenbrock) {
+  const ObjectiveFn rosenbrock = [](const Eigen::VectorXd& x, bool) {
+    return Value(100.0 * std::pow(x[1] - x[0] * x[0], 2) + std::pow(1.0 - x[0], 2));
+  };
+  const TuneSummary s = Tune(rosenbrock, Box(2, -2, 2), Eigen::Vector2d(-1.2, 1.0),
+                             Stages({{"GN_CRS2_LM", 400}, {"LN_SBPLX", 2000}}), nullptr,
+                             nullptr, nullptr);
+  EXPECT_LT((s.best_x - Eigen::Vector2d(1, 1)).cwiseAbs().maxCoeff(), 1e-2);
+}
+
+TEST(TunerTest, RespectsAHardConstraint) {
+  // min x + y  s.t.  x^2 + y^2 <= 1: the optimum is (-1/sqrt2, -1/sqrt2).
+  const ObjectiveFn f = [](const Eigen::VectorXd& x, bool) {
+    Evaluation e;
+    e.cost = x[0] + x[1];
+    e.constraints = {x.squaredNorm() - 1.0};
+    e.feasible = e.constraints[0] <= 0.0;
+    return e;
+  };
+  for (const char* alg : {"LN_COBYLA", "LN_BOBYQA"}) {  // native constraint, and AUGLAG-wrapped
+    const TuneSummary s = Tune(f, Box(2, -2, 2), Eigen::Vector2d(0, 0),
+                               Stages({{alg, 3000}}), nullptr, nullptr, nullptr);
+    EXPECT_TRUE(s.feasible) << alg;
+    EXPECT_NEAR(s.best_x[0], -std::sqrt(0.5), 1e-2) << alg;
+    EXPECT_NEAR(s.best_x[1], -std::sqrt(0.5), 1e-2) << alg;
+  }
+}
+
+TEST(TunerTest, CeresStageSolvesALeastSquaresProblem) {
+  // r(x) = [x0 - 1, 10 (x1 - x0^2)]: zero at (1, 1).
+  const ObjectiveFn f = [](const Eigen::VectorXd& x, bool) {
+    Evaluation e;
+    e.residuals = {x[0] - 1.0, 10.0 * (x[1] - x[0] * x[0])};
+    e.cost = 0.5 * (e.residuals[0] * e.residuals[0] + e.residuals[1] * e.residuals[1]);
+    e.feasible = true;
+    return e;
+  };
+  const TuneSummary s = Tune(f, Box(2, -2, 2), Eigen::Vector2d(-0.5, 0.5),
+                             Stages({{"ceres", 400}}), nullptr, nullptr, nullptr);
+  EXPECT_LT((s.best_x - Eigen::Vector2d(1, 1)).cwiseAbs().maxCoeff(), kOptimumTol);
+  EXPECT_EQ(s.stages[0].termination.rfind("CERES_", 0), 0u);
+}
+
+// A stochastic global stage from several starts: the summary must not depend on threads.
+TEST(TunerTest, SameResultForOneAndTwoThreads) {
+  const ObjectiveFn rastrigin = [](const Eigen::VectorXd& x, bool) {
+    double f = 10.0 * x.size();
+    for (int i = 0; i < x.size(); ++i) f += x[i] * x[i] - 10.0 * std::cos(2 * M_PI * x[i]);
+    return Value(f);
+  };
+  TuneSummary s[2];
+  for (int t = 1; t <= 2; ++t) {
+    s[t - 1] = Tune(rastrigin, Box(3, -4, 4), Eigen::Vector3d(3, 3, 3),
+                    Stages({{"GN_CRS2_LM", 400}, {"LN_BOBYQA", 200}}, 4, t), nullptr, nullptr,
+                    nullptr);
+  }
+  EXPECT_EQ(s[0].best_u, s[1].best_u);
+  EXPECT_EQ(s[0].best_cost, s[1].best_cost);
+  ASSERT_EQ(s[0].history.size(), s[1].history.size());
+  for (std::size_t i = 0; i < s[0].history.size(); ++i) {
+    EXPECT_EQ(s[0].history[i].u, s[1].history[i].u) << i;
+    EXPECT_EQ(s[0].history[i].start, s[1].history[i].start) << i;
+  }
+  for (std::size_t i = 0; i < s[0].starts.size(); ++i) {
+    EXPECT_EQ(s[0].starts[i].seed, s[1].starts[i].seed);
+    EXPECT_EQ(s[0].starts[i].best_cost, s[1].starts[i].best_cost);
+  }
+  // Different starts really explore differently.
+  EXPECT_NE(s[0].starts[0].best_u, s[0].starts[1].best_u);
+}
+
+TEST(TunerTest, InterruptedAndResumedRunEqualsAnUninterruptedOne) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("quadtune_resume_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "journal.jsonl").string();
+  std::atomic<int> calls{0};
+  std::atomic<bool> stop{false};
+  std::atomic<bool> armed{false};  // only the first journaled run is interrupted
+  const int interrupt_after = 137;
+  const ObjectiveFn f = [&](const Eigen::VectorXd& x, bool) {
+    if (++calls == interrupt_after && armed) stop.store(true);
+    return Value(std::pow(x[0] - 0.3, 2) + std::pow(x[1] + 0.7, 4) + 0.1 * std::sin(5 * x[0]));
+  };
+  const TunerOptions o = Stages({{"GN_CRS2_LM", 300}, {"LN_NELDERMEAD", 200}}, 2, 2);
+  const Eigen::VectorXd x0 = Eigen::Vector2d(1, 1);
+  const TuneSummary reference = Tune(f, Box(2, -2, 2), x0, o, nullptr, nullptr, nullptr);
+  const int total = calls.load();
+  calls = 0;
+  armed = true;
+  TuneSummary first;
+  {
+    JsonlJournal journal(path, false, "test");
+    first = Tune(f, Box(2, -2, 2), x0, o, &journal, &stop, nullptr);
+  }
+  EXPECT_TRUE(first.interrupted);
+  const int done_before = calls.load();
+  EXPECT_LT(done_before, total);
+  // Tear the journal's last line, as a killed process would.
+  std::filesystem::resize_file(path, std::filesystem::file_size(path) - 7);
+  stop = false;
+  armed = false;
+  calls = 0;
+  TuneSummary resumed;
+  {
+    JsonlJournal journal(path, true, "test");
+    EXPECT_EQ(journal.torn_lines(), 1);
+    resumed = Tune(f, Box(2, -2, 2), x0, o, &journal, &stop, nullptr);
+  }
+  EXPECT_FALSE(resumed.interrupted);
+  EXPECT_EQ(resumed.best_u, reference.best_u);
+  EXPECT_EQ(resumed.best_cost, reference.best_cost);
+  EXPECT_EQ(resumed.evaluations, reference.evaluations);
+  // Nothing repeated: fresh evaluations of both parts add up to the uninterrupted run's, plus
+  // the one whose journal line was torn.
+  EXPECT_EQ(done_before + calls.load(), total + 1);
+  EXPECT_EQ(resumed.replayed, done_before - 1);
+  // A journal of another run is refused.
+  EXPECT_THROW(JsonlJournal(path, true, "other"), InputError);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace quadtune::tune
