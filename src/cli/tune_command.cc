@@ -129,6 +129,11 @@ int RunTune(const TuneArgs& a, Context& ctx) {
                        std::to_string(q.min) + ", " + std::to_string(q.max) + "]");
     }
   }
+  ThrowIfAny([&] {
+    auto errors = tune::StructuralBoxErrors(p.controller, space, "tuning.gains.");
+    for (auto& e : errors) e.file = p.source_file;
+    return errors;
+  }());
   cost::ObjectiveProblem objective{p.airframe, p.scenarios, p.simulation, p.metrics,
                                    p.tuning.objective};
   const tune::ObjectiveFn fn = tune::MakeProblemObjective(objective, p.controller, space);

@@ -2,6 +2,8 @@
 
 #include <omp.h>
 
+#include <algorithm>
+
 #include <nlohmann/json.hpp>
 
 namespace quadtune::tune {
@@ -27,6 +29,53 @@ std::vector<std::string> StructuralConstraintNames(const control::ControllerSpec
   return n;
 }
 
+std::vector<ValidationError> StructuralBoxErrors(const control::ControllerSpec& spec,
+                                                 const SearchSpace& space,
+                                                 const std::string& prefix) {
+  std::vector<ValidationError> errors;
+  if (spec.type != "dob_dsc") return errors;
+  // Each condition is gain > bound; its smallest value over the box is the parameter's min
+  // (tuned) or the fixed value.
+  struct Condition {
+    const char* block;
+    double bound;
+    bool strict_zero;
+  };
+  for (const Condition c : {Condition{"K1", 0.5, false}, Condition{"K2", 0.5, false},
+                            Condition{"K3", 0.0, true}, Condition{"L1", 0.5, false},
+                            Condition{"L2", 0.5, false}}) {
+    control::ControllerSpec low = spec;
+    for (const auto& p : space.parameters()) {
+      if (p.block != c.block) continue;
+      Eigen::VectorXd x = space.Extract(low);
+      for (int i = 0; i < space.size(); ++i) {
+        if (&space.parameters()[static_cast<std::size_t>(i)] == &p) x[i] = p.min;
+      }
+      space.Apply(x, &low);
+    }
+    for (const auto& b : control::GainBlocks(&low)) {
+      if (b.name != c.block) continue;
+      for (int i = 0; i < b.size; ++i) {
+        if (!(b.data[i] > c.bound)) {
+          bool tuned = false;
+          for (const auto& p : space.parameters())
+            tuned = tuned || (p.block == c.block &&
+                              std::find(p.components.begin(), p.components.end(), i) !=
+                                  p.components.end());
+          errors.push_back(
+              {.key_path = prefix + c.block + (tuned ? ".min" : ""),
+               .message = std::string("Theorem 1 needs ") + c.block + " > " +
+                          (c.strict_zero ? "0" : "1/2") + " (" + c.block + "* = " + c.block +
+                          (c.strict_zero ? "" : " - I/2") + " > 0 in (32)); " +
+                          (tuned ? "the search box admits " : "the fixed gain is ") +
+                          std::to_string(b.data[i]) + " for entry " + std::to_string(i)});
+        }
+      }
+    }
+  }
+  return errors;
+}
+
 Evaluation EvaluateGains(const cost::ObjectiveProblem& p, const control::ControllerSpec& spec,
                          bool parallel, cost::ObjectiveResult* full) {
   Evaluation e;
@@ -44,10 +93,7 @@ Evaluation EvaluateGains(const cost::ObjectiveProblem& p, const control::Control
   cost::ObjectiveResult r = cost::Aggregate(std::move(outcomes), p.objective);
   e.cost = r.cost;
   e.constraints = r.constraints;
-  const std::vector<double> structural = StructuralConstraints(spec);
-  e.constraints.insert(e.constraints.end(), structural.begin(), structural.end());
-  e.feasible = r.feasible && std::all_of(structural.begin(), structural.end(),
-                                         [](double g) { return g < 0.0; });
+  e.feasible = r.feasible;
   e.residuals = r.residuals;
   // Pareto objectives: worst steady RMSE, worst peak |tau| over axes, worst peak thrust.
   double rmse = 0.0, tau = 0.0, thrust = 0.0;

@@ -1,6 +1,7 @@
 // The tuning objective of a problem: gains from the search vector, every scenario simulated
-// (in parallel when allowed), goals aggregated, and the structural conditions of Theorem 1
-// (K1, K2, L1, L2 > 1/2, K3 > 0 for DOB-DSC) added as hard constraints.
+// (in parallel when allowed), goals aggregated. The structural conditions of Theorem 1
+// (K1, K2, L1, L2 > 1/2, K3 > 0 for DOB-DSC) are lower bounds on single gains, so they are
+// imposed on the search box itself (StructuralBoxErrors) and hold at every evaluated point.
 #pragma once
 
 #include "control/controller_spec.h"
@@ -14,6 +15,12 @@ namespace quadtune::tune {
 /// 1/2 - K1_i, 1/2 - K2_i, -K3_i, 1/2 - L1_i, 1/2 - L2_i (DOB-DSC); none for other laws.
 [[nodiscard]] std::vector<double> StructuralConstraints(const control::ControllerSpec& spec);
 [[nodiscard]] std::vector<std::string> StructuralConstraintNames(const control::ControllerSpec& spec);
+
+/// The structural conditions the box [min, max] of `space` (with the fixed gains of `spec`)
+/// does not guarantee, each naming the gain and the bound it needs.
+[[nodiscard]] std::vector<ValidationError> StructuralBoxErrors(const control::ControllerSpec& spec,
+                                                               const SearchSpace& space,
+                                                               const std::string& prefix);
 
 /// Evaluates `problem` at gains `spec` (scenarios in parallel when `parallel`), in the form
 /// the tuner needs. Thread-safe; never throws.
