@@ -4,3 +4,5 @@
 find_package(benchmark REQUIRED)
 add_executable(quadtune_bench simulation_bench.cc)
 target_link_libraries(quadtune_bench PRIVATE quadtune::cost quadtune::test_utils benchmark::benchmark)
+add_executable(quadtune_tune_bench tune_bench.cc)
+target_link_libraries(quadtune_tune_bench PRIVATE quadtune::problem quadtune::tune benchmark::benchmark)
