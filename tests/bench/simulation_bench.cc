@@ -6,6 +6,7 @@
 
 #include "control/dob_dsc_controller.h"
 #include "cost/run.h"
+#include "naive_closed_loop.h"
 #include "test_utils/paper_problem.h"
 
 namespace quadtune {
@@ -75,6 +76,18 @@ BENCHMARK(BM_PaperDopri5)
     ->Args({6, 10})
     ->Args({8, 10})
     ->Unit(benchmark::kMillisecond);
+
+// The same 60 s simulation written the direct way (naive_closed_loop.h), RK4 at 1 ms: the
+// plain reference point for the speed-up ratios of the README.
+void BM_PaperRk4Naive(benchmark::State& state) {
+  double rmse = 0.0;
+  for (auto _ : state) {
+    rmse = bench::NaivePaperRmse(1e-3);
+    benchmark::ClobberMemory();
+  }
+  state.counters["rmse_steady"] = rmse;
+}
+BENCHMARK(BM_PaperRk4Naive)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace quadtune
