@@ -10,9 +10,12 @@ function(quadtune_add_test name)
   if(NOT ARG_LABELS)
     set(ARG_LABELS unit)
   endif()
-  set(env "QUADTUNE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  # One variable only: gtest_discover_tests flattens a list of ENVIRONMENT entries. The test
+  # presets (CMakePresets.json) also set QUADTUNE_BIN and QUADTUNE_SOURCE_DIR; tests run in
+  # the source directory.
+  set(env "")
   if(TARGET quadtune)
-    list(APPEND env "QUADTUNE_BIN=$<TARGET_FILE:quadtune>")
+    set(env "QUADTUNE_BIN=$<TARGET_FILE:quadtune>")
   endif()
   gtest_discover_tests(${name}
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}

@@ -30,6 +30,8 @@ int RunCli(int argc, const char* const* argv, std::ostream& out, std::ostream& e
   AddCheckCertificateCommand(app, ctx);
   AddCheckCommand(app, ctx);
   AddTuneCommand(app, ctx);
+  AddReportCommand(app, ctx);
+  AddReproduceCommand(app, ctx);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -25,8 +25,10 @@ struct Context {
 void AddSimulateCommand(CLI::App& app, Context& ctx);
 void AddCheckCommand(CLI::App& app, Context& ctx);
 void AddTuneCommand(CLI::App& app, Context& ctx);
+void AddReproduceCommand(CLI::App& app, Context& ctx);
 void AddVerifyCommand(CLI::App&, Context&);
 void AddCheckCertificateCommand(CLI::App&, Context&);
+void AddReportCommand(CLI::App& app, Context& ctx);
 
 /// Loads the problem and, if `gains_file` is not empty, replaces its controller by the file's.
 problem::Problem LoadProblemWithGains(const std::string& problem_file,

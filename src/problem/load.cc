@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "problem/problem.h"
+#include "problem/tuning_section.h"
 #include "problem/yaml_reader.h"
 
 namespace quadtune::problem {
@@ -39,12 +40,62 @@ void ReadGains(YamlReader& r, const YAML::Node& n, const std::string& path,
   r.AddLocated(g->Validate(path + "."));
 }
 
+void ReadRbSmcGains(YamlReader& r, const YAML::Node& n, const std::string& path,
+                    control::RbSmcGains* g) {
+  static constexpr std::initializer_list<const char*> kKeys = {
+      "l1", "l2", "eta", "delta_p", "c", "eps", "k", "delta_a", "omega_n", "zeta"};
+  if (!r.ExpectMap(n, path, kKeys, kKeys)) return;
+  r.ReadVector<3>(n, path, "l1", &g->l1);
+  r.ReadVector<3>(n, path, "l2", &g->l2);
+  r.ReadVector<3>(n, path, "eta", &g->eta);
+  r.ReadDouble(n, path, "delta_p", &g->delta_p);
+  r.ReadVector<3>(n, path, "c", &g->c);
+  r.ReadVector<3>(n, path, "eps", &g->eps);
+  r.ReadVector<3>(n, path, "k", &g->k);
+  r.ReadDouble(n, path, "delta_a", &g->delta_a);
+  r.ReadDouble(n, path, "omega_n", &g->omega_n);
+  r.ReadDouble(n, path, "zeta", &g->zeta);
+  r.AddLocated(g->Validate(path + "."));
+}
+
+/// One RB-SMC option: a string that control::ParseRbSmcOption accepts.
+template <typename Enum>
+void ReadRbSmcOption(YamlReader& r, const YAML::Node& n, const std::string& path,
+                     const char* key, const char* choices, Enum* out) {
+  std::string s;
+  if (r.ReadString(n, path, key, &s) && !control::ParseRbSmcOption(s, out)) {
+    r.Error(n[key], YamlReader::Join(path, key),
+            "unknown value '" + s + "'; valid choices are: " + choices);
+  }
+}
+
+void ReadRbSmcOptions(YamlReader& r, const YAML::Node& n, const std::string& path,
+                      control::RbSmcOptions* o) {
+  static constexpr std::initializer_list<const char*> kKeys = {
+      "switching", "thrust_inversion", "attitude_derivatives"};
+  if (!r.ExpectMap(n, path, kKeys, kKeys)) return;
+  ReadRbSmcOption(r, n, path, "switching", "tanh, sgn", &o->switching);
+  ReadRbSmcOption(r, n, path, "thrust_inversion", "attitude_coupled, exact",
+                  &o->thrust_inversion);
+  ReadRbSmcOption(r, n, path, "attitude_derivatives", "filter, zero", &o->attitude_derivatives);
+}
+
 void ReadController(YamlReader& r, const YAML::Node& n, const std::string& path,
                     ControllerSpec* c) {
+  // The keys allowed beside `type` depend on it: rb_smc also has `options`.
+  if (n.IsMap() && r.Has(n, "type") && n["type"].IsScalar() && n["type"].Scalar() == "rb_smc") {
+    if (!r.ExpectMap(n, path, {"type", "gains", "options"}, {"type", "gains", "options"})) return;
+    c->type = "rb_smc";
+    if (r.Has(n, "gains")) ReadRbSmcGains(r, n["gains"], path + ".gains", &c->rb_smc);
+    if (r.Has(n, "options")) {
+      ReadRbSmcOptions(r, n["options"], path + ".options", &c->rb_smc.options);
+    }
+    return;
+  }
   if (!r.ExpectMap(n, path, {"type", "gains"}, {"type", "gains"})) return;
   if (r.ReadString(n, path, "type", &c->type) && c->type != "dob_dsc") {
     r.Error(n["type"], path + ".type",
-            "unknown controller '" + c->type + "'; valid choices are: dob_dsc");
+            "unknown controller '" + c->type + "'; valid choices are: dob_dsc, rb_smc");
     return;
   }
   if (r.Has(n, "gains")) ReadGains(r, n["gains"], path + ".gains", &c->dob_dsc);
@@ -373,6 +424,61 @@ void ReadScenario(YamlReader& r, const YAML::Node& n, const std::string& path,
   }
 }
 
+/// The optional `certify:` section (see certify/options.h; every key optional).
+void ReadCertify(YamlReader& r, const YAML::Node& n, const std::string& path,
+                 certify::CertifyOptions* c) {
+  if (!r.ExpectMap(n, path,
+                   {"mode", "evidence", "mu2_range", "mu2_grid", "mu2_refine", "samples",
+                    "local_starts", "local_evaluations", "seed", "declared"},
+                   {})) {
+    return;
+  }
+  std::string s;
+  if (r.ReadString(n, path, "mode", &s)) {
+    if (const auto m = certify::ParseMode(s)) {
+      c->mode = *m;
+    } else {
+      r.Error(n["mode"], path + ".mode", "expected 'strict' or 'paper', got '" + s + "'");
+    }
+  }
+  if (r.ReadString(n, path, "evidence", &s)) {
+    if (const auto e = certify::ParseEvidence(s)) {
+      c->evidence = *e;
+    } else {
+      r.Error(n["evidence"], path + ".evidence",
+              "expected 'trajectory' or 'set-sampled', got '" + s + "'");
+    }
+  }
+  if (Eigen::Vector2d range; r.ReadVector<2>(n, path, "mu2_range", &range)) {
+    c->mu2_min = range[0];
+    c->mu2_max = range[1];
+  }
+  long long v = 0;
+  if (r.ReadInt(n, path, "mu2_grid", &v)) c->mu2_grid = static_cast<int>(v);
+  if (r.ReadInt(n, path, "mu2_refine", &v)) c->mu2_refine = static_cast<int>(v);
+  if (r.ReadInt(n, path, "samples", &v)) c->samples = static_cast<int>(v);
+  if (r.ReadInt(n, path, "local_starts", &v)) c->local_starts = static_cast<int>(v);
+  if (r.ReadInt(n, path, "local_evaluations", &v)) c->local_evaluations = static_cast<int>(v);
+  if (r.ReadInt(n, path, "seed", &v)) {
+    if (v < 0) {
+      r.ErrorAt(path + ".seed", "expected an integer >= 0");
+    } else {
+      c->seed = static_cast<std::uint64_t>(v);
+    }
+  }
+  if (r.Has(n, "declared")) {
+    const std::string p = path + ".declared";
+    const YAML::Node d = n["declared"];
+    if (r.ExpectMap(d, p, {"delta_d", "delta_tau", "mu_1"}, {})) {
+      double x = 0.0;
+      if (r.ReadDouble(d, p, "delta_d", &x)) c->delta_d = x;
+      if (r.ReadDouble(d, p, "delta_tau", &x)) c->delta_tau = x;
+      if (r.ReadDouble(d, p, "mu_1", &x)) c->mu_1 = x;
+    }
+  }
+  r.AddLocated(c->Validate(path + "."));
+}
+
 Problem Load(const std::string& text, const std::string& file_name) {
   YamlReader r(file_name);
   YAML::Node root;
@@ -381,7 +487,7 @@ Problem Load(const std::string& text, const std::string& file_name) {
   if (internal::ParseYaml(text, &r, &root) &&
       r.ExpectMap(root, "",
                   {"schema_version", "name", "description", "airframe", "controller",
-                   "simulation", "metrics", "output", "scenarios"},
+                   "simulation", "metrics", "output", "scenarios", "certify", "tuning"},
                   {"schema_version", "name", "airframe", "controller", "simulation", "metrics",
                    "scenarios"})) {
     long long version = 0;
@@ -429,6 +535,10 @@ Problem Load(const std::string& text, const std::string& file_name) {
                   "expected a multiple of simulation.sample_period = " +
                       std::to_string(p.simulation.sample_period) + " s");
       }
+    }
+    if (r.Has(root, "certify")) ReadCertify(r, root["certify"], "certify", &p.certify);
+    if (r.Has(root, "tuning")) {
+      internal::ReadTuning(r, root["tuning"], "tuning", p.controller, &p.tuning);
     }
     if (r.Has(root, "scenarios")) {
       const YAML::Node list = root["scenarios"];

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "problem/problem.h"
+#include "problem/tuning_section.h"
 
 namespace quadtune::problem {
 
@@ -47,8 +48,29 @@ void WriteGains(std::ostream& o, const control::DobDscGains& g, const std::strin
   o << indent << "eps2: " << Num(g.eps2) << "\n";
 }
 
+void WriteGains(std::ostream& o, const control::RbSmcGains& g, const std::string& indent) {
+  o << indent << "l1: " << Vec(g.l1) << "\n";
+  o << indent << "l2: " << Vec(g.l2) << "\n";
+  o << indent << "eta: " << Vec(g.eta) << "\n";
+  o << indent << "delta_p: " << Num(g.delta_p) << "\n";
+  o << indent << "c: " << Vec(g.c) << "\n";
+  o << indent << "eps: " << Vec(g.eps) << "\n";
+  o << indent << "k: " << Vec(g.k) << "\n";
+  o << indent << "delta_a: " << Num(g.delta_a) << "\n";
+  o << indent << "omega_n: " << Num(g.omega_n) << "\n";
+  o << indent << "zeta: " << Num(g.zeta) << "\n";
+}
+
 void WriteController(std::ostream& o, const ControllerSpec& c) {
   o << "controller:\n  type: " << c.type << "\n  gains:\n";
+  if (c.type == "rb_smc") {
+    const control::RbSmcOptions& opt = c.rb_smc.options;
+    WriteGains(o, c.rb_smc, "    ");
+    o << "  options:\n    switching: " << control::ToString(opt.switching)
+      << "\n    thrust_inversion: " << control::ToString(opt.thrust_inversion)
+      << "\n    attitude_derivatives: " << control::ToString(opt.attitude_derivatives) << "\n";
+    return;
+  }
   WriteGains(o, c.dob_dsc, "    ");
 }
 
@@ -84,6 +106,21 @@ void WriteDisturbance(std::ostream& o, const char* name, const scenario::Disturb
       << ", value: " << Vec(s.value) << "}";
   }
   o << "]\n";
+}
+
+void WriteCertify(std::ostream& o, const certify::CertifyOptions& c) {
+  o << "certify:\n  mode: " << certify::ToString(c.mode)
+    << "\n  evidence: " << certify::ToString(c.evidence) << "\n  mu2_range: ["
+    << Num(c.mu2_min) << ", " << Num(c.mu2_max) << "]\n  mu2_grid: " << c.mu2_grid
+    << "\n  mu2_refine: " << c.mu2_refine << "\n  samples: " << c.samples
+    << "\n  local_starts: " << c.local_starts
+    << "\n  local_evaluations: " << c.local_evaluations << "\n  seed: " << c.seed << "\n";
+  if (c.delta_d || c.delta_tau || c.mu_1) {
+    o << "  declared:\n";
+    if (c.delta_d) o << "    delta_d: " << Num(*c.delta_d) << "\n";
+    if (c.delta_tau) o << "    delta_tau: " << Num(*c.delta_tau) << "\n";
+    if (c.mu_1) o << "    mu_1: " << Num(*c.mu_1) << "\n";
+  }
 }
 
 }  // namespace
@@ -130,6 +167,8 @@ std::string SaveProblemString(const Problem& p) {
       << "}\n";
     o << "    mass_scale: " << Num(sc.mass_scale) << "\n";
   }
+  WriteCertify(o, p.certify);
+  internal::WriteTuning(o, p.tuning);
   return o.str();
 }
 

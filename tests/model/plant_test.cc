@@ -1,11 +1,11 @@
 #include "model/plant.h"
 
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
 #include <cmath>
 #include <numbers>
 #include <random>
-
-#include <Eigen/Geometry>
-#include <gtest/gtest.h>
 
 #include "test_utils/matrices_near.h"
 #include "test_utils/paper_problem.h"
@@ -47,8 +47,14 @@ TEST(PlantTest, HoverIsAnEquilibrium) {
     x.p = {1.0, -2.0, 3.0};
     x.q = {0.0, 0.0, psi};
     Eigen::Vector3d p_ddot, q_ddot;
-    PlantAccelerations(a, x, a.m * a.g, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
-                       Eigen::Vector3d::Zero(), &p_ddot, &q_ddot);
+    PlantAccelerations(a,
+                       x,
+                       a.m * a.g,
+                       Eigen::Vector3d::Zero(),
+                       Eigen::Vector3d::Zero(),
+                       Eigen::Vector3d::Zero(),
+                       &p_ddot,
+                       &q_ddot);
     // m g / m - g is within an ulp of g of zero.
     EXPECT_TRUE(MatricesNear(p_ddot, Eigen::Vector3d::Zero(), kRoundoffTol)) << "psi = " << psi;
     EXPECT_TRUE(MatricesNear(q_ddot, Eigen::Vector3d::Zero(), 0.0)) << "psi = " << psi;
@@ -69,8 +75,8 @@ TEST(PlantTest, PitchTiltsThrustTowardsPositiveXAndDisturbancesAddAsAcceleration
   Eigen::Vector3d p_ddot, q_ddot;
   PlantAccelerations(a, x, F, tau, d, tau_d, &p_ddot, &q_ddot);
   // Hand computation: R = [sin(30 deg), 0, cos(30 deg)] = [0.5, 0, sqrt(3)/2].
-  EXPECT_TRUE(MatricesNear(p_ddot, Eigen::Vector3d(5.0 + 0.5, -1.0, 5.0 * std::sqrt(3.0) + 2.0 - 9.8),
-                           kRoundoffTol));
+  EXPECT_TRUE(MatricesNear(
+      p_ddot, Eigen::Vector3d(5.0 + 0.5, -1.0, 5.0 * std::sqrt(3.0) + 2.0 - 9.8), kRoundoffTol));
   // q' = 0: no gyroscopic term; tau / J = [2, -4, 2]; tau_d is already an angular acceleration.
   EXPECT_TRUE(MatricesNear(q_ddot, Eigen::Vector3d(2.1, -3.8, 2.3), kRoundoffTol));
 }
@@ -81,8 +87,14 @@ TEST(PlantTest, RollTiltsThrustTowardsNegativeYAtZeroYaw) {
   RigidState x;
   x.q = {std::numbers::pi / 2.0, 0.0, 0.0};  // thrust along -y: R = [0, -sin(phi), 0]
   Eigen::Vector3d p_ddot, q_ddot;
-  PlantAccelerations(a, x, 3.0, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
-                     Eigen::Vector3d::Zero(), &p_ddot, &q_ddot);
+  PlantAccelerations(a,
+                     x,
+                     3.0,
+                     Eigen::Vector3d::Zero(),
+                     Eigen::Vector3d::Zero(),
+                     Eigen::Vector3d::Zero(),
+                     &p_ddot,
+                     &q_ddot);
   EXPECT_TRUE(MatricesNear(p_ddot, Eigen::Vector3d(0.0, -3.0, -a.g), kRoundoffTol));
 }
 
@@ -91,7 +103,8 @@ TEST(GyroscopicTest, MatchesHandComputedCase) {
   //   (Jyy - Jzz) theta' psi' = (2 - 3) * 5 * 6 = -30
   //   (Jzz - Jxx) phi' psi'   = (3 - 1) * 4 * 6 = 48
   //   (Jxx - Jyy) phi' theta' = (1 - 2) * 4 * 5 = -20
-  const Eigen::Vector3d C = Gyroscopic<double>(Eigen::Vector3d(1.0, 2.0, 3.0), Eigen::Vector3d(4.0, 5.0, 6.0));
+  const Eigen::Vector3d C =
+      Gyroscopic<double>(Eigen::Vector3d(1.0, 2.0, 3.0), Eigen::Vector3d(4.0, 5.0, 6.0));
   EXPECT_TRUE(MatricesNear(C, Eigen::Vector3d(-30.0, 48.0, -20.0), 0.0));
 }
 
@@ -101,8 +114,14 @@ TEST(GyroscopicTest, EntersTheRotationalDynamicsDividedByInertia) {
   RigidState x;
   x.q_dot = {1.0, 2.0, 3.0};
   Eigen::Vector3d p_ddot, q_ddot;
-  PlantAccelerations(a, x, 0.0, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
-                     Eigen::Vector3d::Zero(), &p_ddot, &q_ddot);
+  PlantAccelerations(a,
+                     x,
+                     0.0,
+                     Eigen::Vector3d::Zero(),
+                     Eigen::Vector3d::Zero(),
+                     Eigen::Vector3d::Zero(),
+                     &p_ddot,
+                     &q_ddot);
   // C = [(2-4)*2*3, (4-1)*1*3, (1-2)*1*2] = [-12, 9, -2]; / J = [-12, 4.5, -0.5].
   EXPECT_TRUE(MatricesNear(q_ddot, Eigen::Vector3d(-12.0, 4.5, -0.5), kRoundoffTol));
 }

@@ -4,11 +4,10 @@
 // Comparisons look at the value only (as ceres::Jet does).
 #pragma once
 
+#include <Eigen/Core>
 #include <cmath>
 #include <limits>
 #include <ostream>
-
-#include <Eigen/Core>
 
 namespace quadtune::testing {
 
@@ -19,9 +18,21 @@ struct Dual {
   constexpr Dual() = default;
   constexpr Dual(double value, double derivative = 0.0) : v(value), d(derivative) {}  // NOLINT
 
-  Dual& operator+=(const Dual& o) { v += o.v; d += o.d; return *this; }
-  Dual& operator-=(const Dual& o) { v -= o.v; d -= o.d; return *this; }
-  Dual& operator*=(const Dual& o) { d = d * o.v + v * o.d; v *= o.v; return *this; }
+  Dual& operator+=(const Dual& o) {
+    v += o.v;
+    d += o.d;
+    return *this;
+  }
+  Dual& operator-=(const Dual& o) {
+    v -= o.v;
+    d -= o.d;
+    return *this;
+  }
+  Dual& operator*=(const Dual& o) {
+    d = d * o.v + v * o.d;
+    v *= o.v;
+    return *this;
+  }
   Dual& operator/=(const Dual& o) {
     d = (d * o.v - v * o.d) / (o.v * o.v);
     v /= o.v;

@@ -3,16 +3,17 @@
 // is never "near" anything), equal infinities match.
 #pragma once
 
-#include <cmath>
-#include <sstream>
+#include <gtest/gtest.h>
 
 #include <Eigen/Core>
-#include <gtest/gtest.h>
+#include <cmath>
+#include <sstream>
 
 namespace quadtune::testing {
 
 template <typename A, typename B>
-::testing::AssertionResult MatricesNear(const Eigen::MatrixBase<A>& a, const Eigen::MatrixBase<B>& b,
+::testing::AssertionResult MatricesNear(const Eigen::MatrixBase<A>& a,
+                                        const Eigen::MatrixBase<B>& b,
                                         double abs_tol) {
   if (a.rows() != b.rows() || a.cols() != b.cols()) {
     return ::testing::AssertionFailure() << "size mismatch: " << a.rows() << "x" << a.cols()
@@ -27,8 +28,8 @@ template <typename A, typename B>
       if (std::isnan(x) || std::isnan(y) || (!same_infinity && !(diff <= abs_tol))) {
         std::ostringstream msg;
         msg.precision(17);
-        msg << "entry (" << i << ", " << j << "): " << x << " vs " << y << ", |difference| "
-            << diff << " > tolerance " << abs_tol;
+        msg << "entry (" << i << ", " << j << "): " << x << " vs " << y << ", |difference| " << diff
+            << " > tolerance " << abs_tol;
         if (std::isnan(x) || std::isnan(y)) msg << " (NaN)";
         const Eigen::IOFormat fmt(Eigen::FullPrecision, 0, ", ", "; ", "", "", "[", "]");
         msg << "\n  a = " << a.format(fmt) << "\n  b = " << b.format(fmt);

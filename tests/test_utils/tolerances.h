@@ -28,6 +28,14 @@ inline constexpr double kEquilibriumTol = 1e-12;
 /// coefficients b l, c ~ 1e-5..1e-8; the closed-form inverse loses at most cond(M) ~ 1e4 eps.
 inline constexpr double kMixerRelTol = 1e-11;
 
+/// Integrators on a polynomial trajectory they integrate exactly (free fall: degree 2): only
+/// rounding remains, ~steps * eps * |p| = 2000 * 2.2e-16 * 40 ~ 2e-11; 1e-10 leaves a factor 5.
+inline constexpr double kExactIntegrationTol = 1e-10;
+
+/// Measured = true + noise with the plant at rest (true q = 0): one addition, exact up to
+/// eps * |noise| ~ 1e-17; 1e-15 also absorbs a true state of size ~1.
+inline constexpr double kHeldNoiseTol = 1e-15;
+
 /// Number of standard deviations of an estimator a statistical check allows: a correct
 /// generator fails a 5-sigma two-sided check with probability 6e-7 (and the draws are fixed by the
 /// seed, so the test is deterministic anyway).

@@ -1,0 +1,369 @@
+#include "certify/certificate.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include <nlohmann/json.hpp>
+
+#include "common/errors.h"
+
+namespace quadtune::certify {
+
+namespace {
+
+using nlohmann::ordered_json;
+
+ordered_json Num(double v) { return std::isfinite(v) ? ordered_json(v) : ordered_json(nullptr); }
+
+template <typename V>
+ordered_json Vec(const V& v) {
+  ordered_json a = ordered_json::array();
+  for (int i = 0; i < v.size(); ++i) a.push_back(Num(v[i]));
+  return a;
+}
+
+ordered_json GainsJson(const control::DobDscGains& g) {
+  ordered_json j;
+  j["K1"] = Vec(g.K1);
+  j["K2"] = Vec(g.K2);
+  j["K3"] = Vec(g.K3);
+  j["L1"] = Vec(g.L1);
+  j["L2"] = Vec(g.L2);
+  j["Gamma_p"] = Vec(g.Gamma_p);
+  j["Gamma1"] = Vec(g.Gamma1);
+  j["Gamma2"] = Vec(g.Gamma2);
+  j["eps2"] = Num(g.eps2);
+  return j;
+}
+
+ordered_json BoundJson(const BoundValue& b) {
+  ordered_json j;
+  j["value"] = Num(b.value);
+  j["evidence"] = b.evidence;
+  j["formula_value"] = Num(b.formula_value);
+  j["scenario"] = b.scenario;
+  return j;
+}
+
+ordered_json SupremumJson(const Supremum& s, bool unbounded) {
+  ordered_json j;
+  j["value"] = Num(s.value);
+  j["evidence"] = s.evidence;
+  j["samples"] = s.samples;
+  if (unbounded) {
+    j["unbounded"] = true;
+    j["found_by"] = "zeta_bound";
+    j["note"] = "zeta reaches 0 on the set at this mu_2: the supremum is infinite";
+    return j;
+  }
+  j["found_by"] = s.found_by;
+  j["scenario"] = s.scenario;
+  j["t"] = Num(s.t);
+  ordered_json at;
+  at["e1"] = Vec(s.at.e1);
+  at["e2"] = Vec(s.at.e2);
+  at["e3"] = Vec(s.at.e3);
+  at["w1"] = Vec(s.at.w1);
+  at["w2"] = Vec(s.at.w2);
+  at["d_tilde"] = Vec(s.at.d_tilde);
+  at["tau_tilde"] = Vec(s.at.tau_tilde);
+  at["e_p"] = Vec(s.at.e_p);
+  at["V_T"] = Num(s.at.VT());
+  j["at"] = at;
+  ordered_json st = ordered_json::array();
+  for (double v : s.state) st.push_back(Num(v));
+  j["state"] = st;
+  return j;
+}
+
+}  // namespace
+
+std::string CertificateJson(const Certificate& c) {
+  ordered_json j;
+  j["verdict"] = c.verdict;
+  j["mode"] = std::string(ToString(c.mode));
+  j["evidence"] = std::string(ToString(c.evidence));
+  j["problem"] = c.problem;
+  j["version"] = c.version;
+  j["explanation"] = c.explanation;
+  ordered_json conds = ordered_json::array();
+  for (const Condition& k : c.theorem.conditions) {
+    ordered_json e;
+    e["name"] = k.name;
+    e["lambda_min"] = Num(k.lambda_min);
+    e["margin"] = Num(k.margin);
+    e["holds"] = k.holds;
+    conds.push_back(e);
+  }
+  j["conditions"] = conds;
+  ordered_json k;
+  k["delta_d"] = BoundJson(c.bounds.delta_d);
+  k["delta_tau"] = BoundJson(c.bounds.delta_tau);
+  k["mu_1"] = BoundJson(c.bounds.mu_1);
+  k["mu_1"]["note"] = "Assumption 2 bound; the set samples use each scenario's own reference";
+  k["beta_1"] = SupremumJson(c.suprema.beta_1, c.suprema_unbounded);
+  k["beta_2"] = SupremumJson(c.suprema.beta_2, c.suprema_unbounded);
+  k["psi_max"] = SupremumJson(c.suprema.psi_max, c.suprema_unbounded);
+  k["y_max"] = SupremumJson(c.suprema.y_max, c.suprema_unbounded);
+  ordered_json eps;
+  eps["value"] = Num(c.constants.eps);
+  eps["evidence"] = "optimised";
+  eps["note"] = "argmin over eps of mu_0 (golden section on log eps) at this mu_2";
+  k["eps"] = eps;
+  ordered_json mu2;
+  mu2["value"] = Num(c.constants.mu_2);
+  mu2["evidence"] = c.evidence == Evidence::kTrajectory ? "smallest: max(V_T0, mu_0 (1 + 1e-6))"
+                                                        : "search";
+  mu2["tilt_ceiling"] = Num(c.mu2_tilt_ceiling);
+  mu2["lower_bound"] = Num(c.mu0_lower_bound);
+  ordered_json trials = ordered_json::array();
+  for (const Mu2Trial& t : c.trials) {
+    ordered_json e;
+    e["mu_2"] = Num(t.mu_2);
+    e["eps"] = Num(t.eps);
+    e["mu_0"] = Num(t.mu_0);
+    e["certified"] = t.certified;
+    e["first_failure"] = t.first_failure;
+    trials.push_back(e);
+  }
+  mu2["trials"] = trials;
+  k["mu_2"] = mu2;
+  k["zeta_ref_min"] = {{"value", Num(c.constants.zeta_ref_min)},
+                       {"evidence", "formula"},
+                       {"note", "g - sup|z_r''| - sup d_3 over the scenarios"}};
+  k["e_pz0_max"] = {{"value", Num(c.constants.e_pz0_max)}, {"evidence", "initial_state"}};
+  j["constants"] = k;
+  j["c0"] = Num(c.theorem.c0);
+  j["c1"] = Num(c.theorem.c1);
+  j["mu_0"] = Num(c.theorem.mu_0);
+  j["position_bound"] = Num(c.theorem.position_bound);
+  j["binding_condition"] = c.theorem.binding_condition;
+  j["dominant_c1_term"] = c.theorem.dominant_c1_term;
+  j["zeta_min"] = Num(c.theorem.zeta_min);
+  j["V_T0"] = Num(c.V_T0);
+  j["V_T0_scenario"] = c.V_T0_scenario;
+  ordered_json ref;
+  ordered_json runs = ordered_json::array();
+  for (const RunRecord& r : c.runs) {
+    ordered_json e;
+    e["scenario"] = r.scenario;
+    e["status"] = r.status;
+    e["noisy"] = r.noisy;
+    e["samples"] = r.samples;
+    e["V_T0"] = Num(r.V_T0);
+    e["max_V_T"] = Num(r.max_V_T);
+    e["t_max_V_T"] = Num(r.t_max_V_T);
+    e["V_T_bound"] = Num(std::max(r.V_T0, c.constants.mu_2));
+    e["steady_error_max"] = Num(r.steady_error_max);
+    e["rmse_steady"] = Num(r.rmse_steady);
+    runs.push_back(e);
+  }
+  ref["runs"] = runs;
+  ref["max_V_T"] = Num(c.max_V_T);
+  ref["checked"] = c.theorem.all_hold;
+  ref["violations"] = c.violations;
+  j["refutation"] = ref;
+  j["gains"] = GainsJson(c.gains);
+  j["notes"] = c.notes;
+  return j.dump(2) + "\n";
+}
+
+std::string VerdictSummary(const Certificate& c) {
+  std::string verdict = c.verdict == "certified"       ? "CERTIFIED"
+                        : c.verdict == "not_certified" ? "NOT CERTIFIED"
+                                                       : "UNKNOWN";
+  char buf[2048];
+  std::snprintf(buf, sizeof buf,
+                "%s (mode %s, evidence %s)\n"
+                "  c0 = %.6g (binding %s), c1 = %.6g (dominant %s), mu_0 = %.6g, mu_2 = %.6g, "
+                "eps = %.6g\n"
+                "  position bound %.6g m; V_T(0) = %.6g; zeta_min on the set %.6g m/s^2\n"
+                "  delta_d = %.6g (%s), delta_tau = %.6g (%s), mu_1 = %.6g (%s)\n"
+                "  beta_1 = %.6g, beta_2 = %.6g, psi_max = %.6g, y_max = %.6g (%s)\n",
+                verdict.c_str(), std::string(ToString(c.mode)).c_str(),
+                std::string(ToString(c.evidence)).c_str(), c.theorem.c0,
+                c.theorem.binding_condition.c_str(), c.theorem.c1,
+                c.theorem.dominant_c1_term.c_str(), c.theorem.mu_0, c.constants.mu_2,
+                c.constants.eps, c.theorem.position_bound, c.V_T0, c.theorem.zeta_min,
+                c.bounds.delta_d.value, c.bounds.delta_d.evidence.c_str(),
+                c.bounds.delta_tau.value, c.bounds.delta_tau.evidence.c_str(),
+                c.bounds.mu_1.value, c.bounds.mu_1.evidence.c_str(), c.constants.beta_1,
+                c.constants.beta_2, c.constants.psi_max, c.constants.y_max,
+                c.suprema.beta_1.evidence.c_str());
+  std::string s = buf;
+  s += "  " + c.explanation + "\n";
+  std::snprintf(buf, sizeof buf, "  refutation: %zu runs, max V_T = %.6g, %zu violations%s\n",
+                c.runs.size(), c.max_V_T, c.violations.size(),
+                c.theorem.all_hold ? "" : " (not checked: not certified)");
+  s += buf;
+  for (const RunRecord& r : c.runs) {
+    std::snprintf(buf, sizeof buf,
+                  "    %s: %s, V_T(0) = %.6g, max V_T = %.6g, steady max ||e_p|| = %.6g m\n",
+                  r.scenario.c_str(), r.status.c_str(), r.V_T0, r.max_V_T, r.steady_error_max);
+    s += buf;
+  }
+  for (const std::string& v : c.violations) s += "  !!! VIOLATION: " + v + "\n";
+  return s;
+}
+
+namespace {
+
+using nlohmann::json;
+
+[[noreturn]] void Malformed(const std::string& key, const std::string& what) {
+  throw InputError("certificate: " + key + ": " + what);
+}
+
+const json& Get(const json& j, const std::string& parent, const char* key) {
+  if (!j.is_object() || !j.contains(key)) Malformed(parent + key, "missing key");
+  return j.at(key);
+}
+
+/// A number, or null read as `null_value`.
+double Number(const json& j, const std::string& key, double null_value) {
+  if (j.is_null()) return null_value;
+  if (!j.is_number()) Malformed(key, "expected a number or null");
+  return j.get<double>();
+}
+
+template <int N>
+Eigen::Matrix<double, N, 1> Vector(const json& j, const std::string& key) {
+  if (!j.is_array() || j.size() != static_cast<std::size_t>(N)) {
+    Malformed(key, "expected a list of " + std::to_string(N) + " numbers");
+  }
+  Eigen::Matrix<double, N, 1> v;
+  for (int i = 0; i < N; ++i) v[i] = Number(j[static_cast<std::size_t>(i)], key, std::nan(""));
+  return v;
+}
+
+bool Same(double recorded, double recomputed) {
+  const bool rf = std::isfinite(recorded), cf = std::isfinite(recomputed);
+  if (std::isnan(recorded) && !cf) return true;  // null <-> non-finite
+  if (rf != cf) return false;
+  if (!rf) return true;
+  const double scale = std::max({std::abs(recorded), std::abs(recomputed), 1e-300});
+  return std::abs(recorded - recomputed) <= kAlgebraRelTol * scale;
+}
+
+std::string Show(double v) {
+  if (!std::isfinite(v)) return "null";
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+}  // namespace
+
+CheckResult CheckCertificateJson(const std::string& text) {
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw InputError(std::string("certificate: not JSON: ") + e.what());
+  }
+  if (!j.is_object()) Malformed("(top level)", "expected an object");
+  const double nan = std::nan("");
+  const json& mode_j = Get(j, "", "mode");
+  if (!mode_j.is_string() || !ParseMode(mode_j.get<std::string>())) {
+    Malformed("mode", "expected \"strict\" or \"paper\"");
+  }
+  const Mode mode = *ParseMode(mode_j.get<std::string>());
+  const json& verdict_j = Get(j, "", "verdict");
+  if (!verdict_j.is_string()) Malformed("verdict", "expected a string");
+  const json& g = Get(j, "", "gains");
+  control::DobDscGains gains;
+  gains.K1 = Vector<3>(Get(g, "gains.", "K1"), "gains.K1");
+  gains.K2 = Vector<3>(Get(g, "gains.", "K2"), "gains.K2");
+  gains.K3 = Vector<3>(Get(g, "gains.", "K3"), "gains.K3");
+  gains.L1 = Vector<3>(Get(g, "gains.", "L1"), "gains.L1");
+  gains.L2 = Vector<3>(Get(g, "gains.", "L2"), "gains.L2");
+  gains.Gamma_p = Vector<3>(Get(g, "gains.", "Gamma_p"), "gains.Gamma_p");
+  gains.Gamma1 = Vector<2>(Get(g, "gains.", "Gamma1"), "gains.Gamma1");
+  gains.Gamma2 = Vector<3>(Get(g, "gains.", "Gamma2"), "gains.Gamma2");
+  gains.eps2 = Number(Get(g, "gains.", "eps2"), "gains.eps2", nan);
+  if (const auto errors = gains.Validate("gains."); !errors.empty()) {
+    throw InputError(errors);
+  }
+  const json& k = Get(j, "", "constants");
+  auto constant = [&](const char* name, double null_value) {
+    const json& e = Get(k, "constants.", name);
+    const std::string key = std::string("constants.") + name + ".value";
+    const double v = Number(Get(e, std::string("constants.") + name + ".", "value"), key,
+                            null_value);
+    if (std::isnan(v)) Malformed(key, "expected a number");
+    return v;
+  };
+  TheoremConstants c;
+  c.delta_d = constant("delta_d", nan);
+  c.delta_tau = constant("delta_tau", nan);
+  constant("mu_1", nan);
+  c.beta_1 = constant("beta_1", kInf);  // null: unbounded supremum
+  c.beta_2 = constant("beta_2", kInf);
+  c.psi_max = constant("psi_max", kInf);
+  c.y_max = constant("y_max", kInf);
+  c.eps = constant("eps", nan);
+  c.mu_2 = constant("mu_2", nan);
+  c.zeta_ref_min = constant("zeta_ref_min", nan);
+  c.e_pz0_max = constant("e_pz0_max", nan);
+  const double V_T0 = Number(Get(j, "", "V_T0"), "V_T0", nan);
+  if (std::isnan(V_T0)) Malformed("V_T0", "expected a number");
+  const json& ref = Get(j, "", "refutation");
+  const json& violations = Get(ref, "refutation.", "violations");
+  if (!violations.is_array()) Malformed("refutation.violations", "expected a list");
+  Get(ref, "refutation.", "runs");
+  Get(ref, "refutation.", "max_V_T");
+  Get(j, "", "evidence");
+  Get(j, "", "problem");
+  Get(j, "", "version");
+
+  const TheoremResult t = EvaluateTheorem(mode, gains, c, V_T0);
+  CheckResult res;
+  auto mismatch = [&](const std::string& key, const std::string& rec, const std::string& com) {
+    res.mismatches.push_back(key + ": recorded " + rec + ", recomputed " + com);
+  };
+  auto number = [&](const std::string& key, const json& rec_j, double recomputed) {
+    const double rec = Number(rec_j, key, nan);
+    if (!Same(rec, recomputed)) mismatch(key, Show(rec), Show(recomputed));
+  };
+  const json& conds = Get(j, "", "conditions");
+  if (!conds.is_array()) Malformed("conditions", "expected a list");
+  if (conds.size() != t.conditions.size()) {
+    mismatch("conditions", std::to_string(conds.size()) + " entries",
+             std::to_string(t.conditions.size()));
+  } else {
+    for (std::size_t i = 0; i < conds.size(); ++i) {
+      const std::string p = "conditions[" + std::to_string(i) + "].";
+      const json& e = conds[i];
+      const json& name = Get(e, p, "name");
+      if (!name.is_string() || name.get<std::string>() != t.conditions[i].name) {
+        mismatch(p + "name", name.dump(), t.conditions[i].name);
+      }
+      number(p + "lambda_min", Get(e, p, "lambda_min"), t.conditions[i].lambda_min);
+      number(p + "margin", Get(e, p, "margin"), t.conditions[i].margin);
+      const json& holds = Get(e, p, "holds");
+      if (!holds.is_boolean()) Malformed(p + "holds", "expected true or false");
+      if (holds.get<bool>() != t.conditions[i].holds) {
+        mismatch(p + "holds", holds.dump(), t.conditions[i].holds ? "true" : "false");
+      }
+    }
+  }
+  number("c0", Get(j, "", "c0"), t.c0);
+  number("c1", Get(j, "", "c1"), t.c1);
+  number("mu_0", Get(j, "", "mu_0"), t.mu_0);
+  number("position_bound", Get(j, "", "position_bound"), t.position_bound);
+  auto text_key = [&](const char* key, const std::string& recomputed) {
+    const json& v = Get(j, "", key);
+    if (!v.is_string()) Malformed(key, "expected a string");
+    if (v.get<std::string>() != recomputed) mismatch(key, v.get<std::string>(), recomputed);
+  };
+  text_key("binding_condition", t.binding_condition);
+  text_key("dominant_c1_term", t.dominant_c1_term);
+  const std::string verdict = t.all_hold ? (violations.empty() ? "certified" : "unknown")
+                                         : "not_certified";
+  text_key("verdict", verdict);
+  res.consistent = res.mismatches.empty();
+  res.verdict = verdict;
+  return res;
+}
+
+}  // namespace quadtune::certify

@@ -1,0 +1,93 @@
+// quadtune verify PROBLEM [--gains FILE] [--mode strict|paper] [--evidence trajectory|set-sampled]
+//                         [--out DIR] [--threads N]
+#include <CLI/CLI.hpp>
+
+#include "certify/verify.h"
+#include "cli/commands.h"
+#include "report/output_dir.h"
+
+namespace quadtune::cli {
+
+namespace {
+
+struct VerifyArgs {
+  std::string problem_file;
+  std::string gains_file;
+  std::string mode;
+  std::string evidence;
+  std::string out_dir = "out/verify";
+  int threads = 1;
+};
+
+int RunVerify(const VerifyArgs& a, Context& ctx) {
+  problem::Problem p = LoadProblemWithGains(a.problem_file, a.gains_file);
+  if (p.controller.type != "dob_dsc") {
+    throw InputError("controller.type: Theorem 1 is about the DOB-DSC law; got '" +
+                     p.controller.type + "' (verify needs type dob_dsc)");
+  }
+  certify::VerifyInput in;
+  in.problem_name = p.name;
+  in.airframe = p.airframe;
+  in.gains = p.controller.dob_dsc;
+  in.simulation = p.simulation;
+  in.metrics = p.metrics;
+  in.scenarios = p.scenarios;
+  in.options = p.certify;
+  in.threads = a.threads;
+  if (!a.mode.empty()) {
+    const auto m = certify::ParseMode(a.mode);
+    if (!m) throw InputError("--mode: expected strict or paper, got '" + a.mode + "'");
+    in.options.mode = *m;
+  }
+  if (!a.evidence.empty()) {
+    const auto e = certify::ParseEvidence(a.evidence);
+    if (!e) {
+      throw InputError("--evidence: expected trajectory or set-sampled, got '" + a.evidence + "'");
+    }
+    in.options.evidence = *e;
+  }
+  if (a.threads < 1) throw InputError("--threads: expected an integer >= 1");
+  const certify::Certificate cert = certify::Verify(in);
+  report::OutputDir dir(a.out_dir);
+  dir.Stage("certificate.json", certify::CertificateJson(cert));
+  dir.Commit();
+  ctx.out << "quadtune verify " << p.name << ": " << certify::VerdictSummary(cert) << "wrote "
+          << dir.File("certificate.json") << "\n";
+  if (!cert.violations.empty()) {
+    ctx.err << "quadtune verify: " << cert.violations.size()
+            << " REFUTATION VIOLATION(S): simulation contradicts the certificate (see "
+               "refutation.violations)\n";
+  }
+  return cert.verdict == "certified" ? kExitOk : kExitNegative;
+}
+
+}  // namespace
+
+void AddVerifyCommand(CLI::App& app, Context& ctx) {
+  auto args = std::make_shared<VerifyArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "verify",
+      "Check Theorem 1 of Ha & Park for the gains of PROBLEM: every condition with its margin,\n"
+      "every constant with its evidence, the smallest invariant level mu_2 that certifies and\n"
+      "its eps, the ultimate bound on ||p - p_r||, and a refutation check against simulation.\n"
+      "Writes DIR/certificate.json. Exit code 0 certified, 1 not certified, 2 bad input.");
+  cmd->add_option("PROBLEM", args->problem_file, "Problem file (YAML)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--gains", args->gains_file, "Gains file replacing the problem's gains")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--mode", args->mode,
+                  "strict (sound conditions, default) or paper (exactly (32)-(33)); overrides "
+                  "the problem's certify.mode");
+  cmd->add_option("--evidence", args->evidence,
+                  "trajectory (sup along the runs) or set-sampled (sup over sampled points of "
+                  "the invariant set, default); overrides certify.evidence");
+  cmd->add_option("--out", args->out_dir, "Output directory (created if missing)")
+      ->capture_default_str();
+  cmd->add_option("--threads", args->threads,
+                  "OpenMP threads (the certificate is the same for any count)")
+      ->capture_default_str();
+  cmd->callback([&ctx, args] { ctx.action = [&ctx, args] { return RunVerify(*args, ctx); }; });
+}
+
+}  // namespace quadtune::cli

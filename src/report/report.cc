@@ -1,0 +1,1517 @@
+#include "report/report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <optional>
+#include <set>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "common/errors.h"
+#include "control/controller_spec.h"
+#include "report/document.h"
+#include "report/format.h"
+#include "report/output_dir.h"
+#include "report/plots.h"
+#include "report/report_internal.h"
+#include "report/run_data.h"
+
+namespace quadtune::report {
+
+namespace fs = std::filesystem;
+using nlohmann::ordered_json;
+
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// JSON access that never throws on a missing or null value.
+
+const ordered_json& Null() {
+  static const ordered_json n = nullptr;
+  return n;
+}
+
+const ordered_json& At(const ordered_json& j, const std::string& key) {
+  if (!j.is_object()) return Null();
+  const auto it = j.find(key);
+  return it == j.end() ? Null() : *it;
+}
+
+std::optional<double> NumAt(const ordered_json& j, const std::string& key) {
+  const ordered_json& v = At(j, key);
+  if (v.is_number()) return v.get<double>();
+  return std::nullopt;
+}
+
+std::string StrAt(const ordered_json& j, const std::string& key, const std::string& def = "") {
+  const ordered_json& v = At(j, key);
+  return v.is_string() ? v.get<std::string>() : def;
+}
+
+bool BoolAt(const ordered_json& j, const std::string& key, bool def = false) {
+  const ordered_json& v = At(j, key);
+  return v.is_boolean() ? v.get<bool>() : def;
+}
+
+/// Formats an optional number, or "n/a (why)".
+std::string Opt(const std::optional<double>& v, const std::string& why, int sig = 4) {
+  if (v && std::isfinite(*v)) return Fmt(*v, sig);
+  return why.empty() ? "n/a" : "n/a (" + why + ")";
+}
+
+/// "a, b, c" of a JSON array of numbers (null entries "n/a").
+std::string VecText(const ordered_json& v, int sig = 4) {
+  if (v.is_number()) return Fmt(v.get<double>(), sig);
+  if (!v.is_array()) return "n/a";
+  std::string s;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    s += (i ? ", " : "") + (v[i].is_number() ? Fmt(v[i].get<double>(), sig) : std::string("n/a"));
+  }
+  return s;
+}
+
+/// The max over a number or an array of numbers; nullopt when none is a number.
+std::optional<double> MaxOf(const ordered_json& v) {
+  if (v.is_number()) return v.get<double>();
+  if (!v.is_array()) return std::nullopt;
+  std::optional<double> m;
+  for (const auto& e : v) {
+    if (e.is_number()) m = m ? std::max(*m, e.get<double>()) : e.get<double>();
+  }
+  return m;
+}
+
+std::string Join(const std::vector<std::string>& v, const std::string& sep) {
+  std::string s;
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? sep : "") + v[i];
+  return s;
+}
+
+std::string MetricUnit(const std::string& metric) {
+  static const std::map<std::string, std::string> units = {
+      {"rmse_steady", "m"},         {"err_max_steady", "m"},
+      {"thrust_max", "N"},          {"thrust_min", "N"},
+      {"thrust_rms", "N"},          {"torque_abs_max", "N m"},
+      {"torque_rms", "N m"},        {"settling_time_attitude", "s"},
+      {"tilt_max_deg", "deg"},      {"attitude_error_max", "rad"},
+      {"sim_seconds", "s"},         {"dtilde_max_steady", "m/s^2"},
+      {"tautilde_max_steady", "rad/s^2"}};
+  const auto it = units.find(metric);
+  return it == units.end() ? "" : it->second;
+}
+
+std::string WithUnit(const std::string& value, const std::string& metric) {
+  const std::string u = MetricUnit(metric);
+  if (u.empty() || value.rfind("n/a", 0) == 0) return value;
+  return value + " " + u;
+}
+
+/// A goal metric of one scenario's metrics object (per-axis metrics: the max over axes), as
+/// cost::GoalMetricValue computes it; nullopt if the run did not complete.
+std::optional<double> GoalMetric(const ordered_json& m, const std::string& metric) {
+  if (StrAt(m, "status") != "ok") return std::nullopt;
+  return MaxOf(At(m, metric));
+}
+
+/// The first command token replaced by "quadtune" (argv[0] is the binary's path).
+std::string CleanCommandLine(const std::string& line) {
+  if (line.empty()) return line;
+  const std::size_t space = line.find(' ');
+  const std::string first = line.substr(0, space);
+  if (fs::path(first).filename() == "quadtune") {
+    return "quadtune" + (space == std::string::npos ? "" : line.substr(space));
+  }
+  return line;
+}
+
+Cell C(std::string text, Mark mark = Mark::kNone) { return {std::move(text), mark}; }
+
+// ---------------------------------------------------------------------------------------------
+
+struct Builder {
+  const RunData& run;
+  const ReportContext& ctx;
+  std::string gnuplot;
+  Document doc;
+  ordered_json json;  // report.json
+  std::vector<std::string> notes;
+  std::vector<Figure> figures;  // Written beside the Markdown.
+
+  // Convenience views.
+  const problem::Problem* p = nullptr;
+  std::vector<const ordered_json*> scenario_metrics;
+  bool tuned = false;
+  bool certified_present = false;
+
+  Builder(const RunData& r, const ReportContext& c, std::string gp)
+      : run(r), ctx(c), gnuplot(std::move(gp)) {
+    p = run.problem ? &*run.problem : nullptr;
+    const ordered_json& list = At(run.metrics, "scenarios");
+    if (list.is_array()) {
+      for (const auto& s : list) scenario_metrics.push_back(&s);
+    }
+    tuned = !run.tune.is_null();
+    certified_present = !run.certificate.is_null();
+  }
+
+  std::string Kind() const {
+    if (tuned) return "tune";
+    if (!run.metrics.is_null()) return "simulate";
+    if (certified_present) return "verify";
+    return "run";
+  }
+
+  std::string ProblemName() const {
+    if (p) return p->name;
+    for (const auto* j : {&run.tune, &run.metrics, &run.certificate}) {
+      const std::string n = StrAt(*j, "problem");
+      if (!n.empty()) return n;
+    }
+    return fs::path(run.dir).filename().string();
+  }
+
+  /// Why a metric of scenario `m` is missing.
+  static std::string WhyMissing(const ordered_json& m) {
+    const std::string status = StrAt(m, "status");
+    if (status.empty()) return "not recorded";
+    if (status != "ok") return "run stopped: " + status;
+    return "undefined";
+  }
+
+  // -- Goals (from tune.json, else from the problem's tuning section and metrics.json) -------
+
+  struct GoalRow {
+    std::string metric;
+    bool hard = false;
+    double target = 1.0;
+    std::optional<double> initial, value;  // value: the run's gains (tuned for tune runs)
+    std::vector<std::optional<double>> per_scenario;
+    std::optional<bool> met;
+  };
+
+  std::vector<GoalRow> Goals() const {
+    std::vector<GoalRow> rows;
+    const ordered_json& tg = At(run.tune, "goals");
+    if (tg.is_array()) {
+      for (const auto& g : tg) {
+        GoalRow r;
+        r.metric = StrAt(g, "metric");
+        r.hard = BoolAt(g, "hard");
+        r.target = NumAt(g, "target").value_or(1.0);
+        r.initial = NumAt(g, "initial");
+        r.value = NumAt(g, "tuned");
+        r.met = BoolAt(g, "met");
+        rows.push_back(r);
+      }
+    } else if (p && p->tuning.present) {
+      const bool worst = p->tuning.objective.over_scenarios == cost::OverScenarios::kWorst;
+      for (const auto& g : p->tuning.objective.goals) {
+        GoalRow r;
+        r.metric = g.metric;
+        r.hard = g.hard;
+        r.target = g.target;
+        if (!scenario_metrics.empty()) {
+          double acc = worst ? -INFINITY : 0.0;
+          bool all = true;
+          for (const auto* m : scenario_metrics) {
+            const auto v = GoalMetric(*m, g.metric);
+            if (!v) {
+              all = false;
+              break;
+            }
+            acc = worst ? std::max(acc, *v) : acc + *v / static_cast<double>(scenario_metrics.size());
+          }
+          if (all) {
+            r.value = acc;
+            r.met = acc / g.target <= 1.0;
+          }
+        }
+        rows.push_back(r);
+      }
+    }
+    for (auto& r : rows) {
+      for (const auto* m : scenario_metrics) r.per_scenario.push_back(GoalMetric(*m, r.metric));
+    }
+    return rows;
+  }
+
+  // -- The verdict box ------------------------------------------------------------------------
+
+  struct Finding {
+    VerdictItem item;
+    std::string brief;  // For the one-line answer.
+  };
+
+  void BuildVerdict() {
+    std::vector<Finding> f;
+    const std::vector<GoalRow> goals = Goals();
+    auto goal = [&](const std::string& metric) -> const GoalRow* {
+      for (const auto& g : goals) {
+        if (g.metric == metric) return &g;
+      }
+      return nullptr;
+    };
+    // Simulation status.
+    if (!scenario_metrics.empty()) {
+      std::vector<std::string> stopped;
+      for (const auto* m : scenario_metrics) {
+        if (StrAt(*m, "status") != "ok") {
+          stopped.push_back(StrAt(*m, "scenario") + " stopped at t = " +
+                            Opt(NumAt(*m, "sim_seconds"), "") + " s (" + StrAt(*m, "status") +
+                            (StrAt(*m, "message").empty() ? "" : ": " + StrAt(*m, "message")) + ")");
+        }
+      }
+      const std::size_t n = scenario_metrics.size();
+      if (stopped.empty()) {
+        f.push_back({{"Simulation", Mark::kGood,
+                      std::to_string(n) + (n == 1 ? " scenario" : " scenarios") +
+                          " ran to the end (" + Opt(NumAt(*scenario_metrics.front(), "sim_seconds"), "") +
+                          " s)"},
+                     ""});
+      } else {
+        f.push_back({{"Simulation", Mark::kBad, Join(stopped, "; ")}, "a simulation stopped early"});
+      }
+      // Steady tracking error: the worst scenario.
+      const ordered_json* worst = nullptr;
+      for (const auto* m : scenario_metrics) {
+        const auto v = NumAt(*m, "rmse_steady");
+        if (v && (!worst || *v > *NumAt(*worst, "rmse_steady"))) worst = m;
+      }
+      if (worst) {
+        std::string text = "RMSE of ||p - p_r|| " + Fmt(*NumAt(*worst, "rmse_steady")) +
+                           " m, max " + Opt(NumAt(*worst, "err_max_steady"), "") + " m" +
+                           (n > 1 ? " (worst scenario: " + StrAt(*worst, "scenario") + ")" : "");
+        Mark mk = Mark::kInfo;
+        std::string brief;
+        if (const GoalRow* g = goal("rmse_steady"); g && g->value) {
+          const bool met = *g->value <= g->target;
+          mk = met ? Mark::kGood : (g->hard ? Mark::kBad : Mark::kWarn);
+          text += met ? "; meets its goal of " + Fmt(g->target) + " m"
+                      : "; above its goal of " + Fmt(g->target) + " m";
+          if (!met) brief = "the tracking error is above its goal";
+        } else {
+          text += "; no goal set";
+        }
+        f.push_back({{"Steady tracking", mk, text}, brief});
+      } else {
+        f.push_back({{"Steady tracking", Mark::kBad,
+                      "n/a (" + WhyMissing(*scenario_metrics.front()) + ")"},
+                     "no steady tracking error"});
+      }
+      // Saturation.
+      std::optional<double> sat;
+      std::string sat_scenario;
+      for (const auto* m : scenario_metrics) {
+        const auto v = NumAt(*m, "saturation_fraction");
+        if (v && (!sat || *v > *sat)) {
+          sat = *v;
+          sat_scenario = StrAt(*m, "scenario");
+        }
+      }
+      if (sat) {
+        Mark mk = *sat == 0.0 ? Mark::kGood : (*sat <= 0.01 ? Mark::kWarn : Mark::kBad);
+        std::string text =
+            *sat == 0.0
+                ? "every commanded (F, tau) is flyable: F > 0 and 0 <= w_i^2 <= w_max^2 at every sample"
+                : Percent(*sat) + " of the samples ask for F <= 0 or a rotor speed outside [0, w_max]" +
+                      (n > 1 ? " (worst scenario: " + sat_scenario + ")" : "") +
+                      "; the controller and Theorem 1 do not model rotor saturation";
+        f.push_back({{"Rotor saturation", mk, text},
+                     mk == Mark::kGood ? ""
+                                       : Percent(*sat) + " of the commands are not flyable by the rotors"});
+      }
+    } else {
+      f.push_back({{"Simulation", Mark::kInfo, "no metrics.json in the run: not simulated"}, ""});
+    }
+    // Certificate.
+    if (certified_present) {
+      const ordered_json& c = run.certificate;
+      const std::string v = StrAt(c, "verdict", "unknown");
+      const std::string how = "(" + StrAt(c, "mode") + " mode, " + StrAt(c, "evidence") + " evidence)";
+      if (v == "certified") {
+        f.push_back({{"Theorem 1", Mark::kGood,
+                      "certified " + how + ": ||p - p_r|| is ultimately below " +
+                          Opt(NumAt(c, "position_bound"), "") + " m"},
+                     ""});
+      } else if (v == "not_certified") {
+        std::string first;
+        for (const auto& k : At(c, "conditions")) {
+          if (!BoolAt(k, "holds", true)) {
+            first = StrAt(k, "name");
+            break;
+          }
+        }
+        f.push_back({{"Theorem 1", Mark::kBad,
+                      "not certified " + how + (first.empty() ? "" : ": first failing condition " + first)},
+                     "Theorem 1 does not certify them"});
+      } else {
+        f.push_back({{"Theorem 1", Mark::kWarn, "verdict unknown " + how}, "the certificate is inconclusive"});
+      }
+      if (!CertificateGainsMatch()) {
+        f.push_back({{"Certificate gains", Mark::kWarn,
+                      "certificate.json is for other gains than problem.yaml's: it does not speak "
+                      "for this run"},
+                     "the certificate is for other gains"});
+      }
+      const ordered_json& viol = At(At(c, "refutation"), "violations");
+      if (viol.is_array() && !viol.empty()) {
+        f.push_back({{"Refutation", Mark::kBad,
+                      std::to_string(viol.size()) + " simulation(s) contradict the certificate"},
+                     "simulation contradicts the certificate"});
+      }
+    } else {
+      f.push_back({{"Theorem 1", Mark::kInfo,
+                    "not checked: run quadtune verify " + (fs::path(run.dir) / "problem.yaml").string() +
+                        " --out " + run.dir + " and report again"},
+                   ""});
+    }
+    // Tuning.
+    if (tuned) {
+      const auto c0 = NumAt(run.tune, "initial_cost"), c1 = NumAt(run.tune, "best_cost");
+      const bool feasible = BoolAt(run.tune, "feasible");
+      const bool interrupted = BoolAt(run.tune, "interrupted");
+      std::string text = "cost " + Opt(c0, "") + " (initial gains) -> " + Opt(c1, "") + " (tuned)";
+      if (c0 && c1 && *c0 != 0.0) {
+        char buf[64];
+        std::snprintf(buf, sizeof buf, " (%+.1f%%)", 100.0 * (*c1 - *c0) / std::fabs(*c0));
+        text += buf;
+      }
+      text += std::string(feasible ? ", feasible" : ", NOT feasible") + ", " +
+              std::to_string(At(run.tune, "evaluations").is_number() ? At(run.tune, "evaluations").get<long long>() : 0) +
+              " evaluations" + (interrupted ? ", interrupted" : "");
+      Mark mk = !feasible ? Mark::kBad
+                : (interrupted || !(c0 && c1 && *c1 < *c0)) ? Mark::kWarn
+                                                             : Mark::kGood;
+      f.push_back({{"Tuning", mk, text},
+                   mk == Mark::kBad ? "the tuned gains are not feasible"
+                   : mk == Mark::kWarn ? "tuning did not improve on the initial gains"
+                                       : ""});
+    }
+    // Goals.
+    if (!goals.empty()) {
+      int met = 0, hard_unmet = 0, unknown = 0;
+      std::vector<std::string> unmet;
+      for (const auto& g : goals) {
+        if (!g.met) {
+          ++unknown;
+        } else if (*g.met) {
+          ++met;
+        } else {
+          unmet.push_back(g.metric);
+          if (g.hard) ++hard_unmet;
+        }
+      }
+      const Mark mk = hard_unmet > 0 ? Mark::kBad
+                      : (!unmet.empty() || unknown > 0) ? Mark::kWarn
+                                                        : Mark::kGood;
+      std::string text = std::to_string(met) + " of " + std::to_string(goals.size()) + " goals met";
+      if (!unmet.empty()) text += "; not met: " + Join(unmet, ", ");
+      if (unknown > 0) text += "; " + std::to_string(unknown) + " not evaluated (a run stopped)";
+      f.push_back({{"Goals", mk, text},
+                   mk == Mark::kGood ? ""
+                   : hard_unmet > 0 ? "a hard goal is not met"
+                                    : std::to_string(unmet.size() + unknown) + " of " +
+                                          std::to_string(goals.size()) + " goals are not met"});
+    }
+    // The answer.
+    Verdict& v = doc.verdict;
+    std::vector<std::string> bad, warn;
+    for (const auto& x : f) {
+      v.items.push_back(x.item);
+      if (x.item.mark == Mark::kBad && !x.brief.empty()) bad.push_back(x.brief);
+      if (x.item.mark == Mark::kWarn && !x.brief.empty()) warn.push_back(x.brief);
+    }
+    const bool certified = certified_present && StrAt(run.certificate, "verdict") == "certified" &&
+                           CertificateGainsMatch();
+    if (!bad.empty()) {
+      v.mark = Mark::kBad;
+      v.answer = "No: " + Join(bad, "; ") + (warn.empty() ? "" : "; also " + Join(warn, "; ")) + ".";
+    } else if (!warn.empty()) {
+      v.mark = Mark::kWarn;
+      v.answer = "Not yet: " + Join(warn, "; ") + (certified ? "" : "; and no certificate") + ".";
+    } else if (scenario_metrics.empty() && !certified) {
+      v.mark = Mark::kInfo;
+      v.answer = "Unknown: the run has neither simulation results nor a certificate.";
+    } else if (certified) {
+      v.mark = Mark::kGood;
+      v.answer = scenario_metrics.empty()
+                     ? "Safe by Theorem 1 (certified); no simulation results in this run."
+                     : "Yes: good in simulation, and Theorem 1 certifies the gains.";
+    } else {
+      v.mark = Mark::kWarn;
+      v.answer = "Good in simulation, safety not shown: no Theorem 1 certificate for these gains.";
+    }
+    ordered_json items = ordered_json::array();
+    for (const auto& it : v.items) {
+      items.push_back({{"check", it.check}, {"mark", MarkName(it.mark)}, {"finding", it.finding}});
+    }
+    json["verdict"] = {{"mark", MarkName(v.mark)}, {"answer", v.answer}, {"items", items}};
+  }
+
+  static std::string MarkName(Mark m) {
+    switch (m) {
+      case Mark::kGood: return "pass";
+      case Mark::kWarn: return "caution";
+      case Mark::kBad: return "fail";
+      case Mark::kInfo: return "info";
+      case Mark::kNone: return "";
+    }
+    return "";
+  }
+
+  bool CertificateGainsMatch() const {
+    if (!p || p->controller.type != "dob_dsc") return true;
+    const ordered_json& g = At(run.certificate, "gains");
+    if (!g.is_object()) return true;
+    control::ControllerSpec spec = p->controller;
+    for (const auto& b : control::GainBlocks(&spec)) {
+      const ordered_json& v = At(g, b.name);
+      for (int i = 0; i < b.size; ++i) {
+        const ordered_json& e = v.is_array() && static_cast<int>(v.size()) == b.size
+                                    ? v[static_cast<std::size_t>(i)]
+                                    : v;
+        if (!e.is_number()) continue;
+        const double a = e.get<double>(), x = b.data[i];
+        if (std::fabs(a - x) > 1e-9 * std::max(1.0, std::fabs(x))) return false;
+      }
+    }
+    return true;
+  }
+
+  // -- Sections -------------------------------------------------------------------------------
+
+  void Reproduce() {
+    Section s{"reproduce", "How to reproduce", {}};
+    std::string line = CleanCommandLine(ctx.command_line);
+    std::string source = "recorded";
+    if (line.empty()) {
+      // A previous report of this run may have recorded it.
+      const fs::path prev = fs::path(run.dir) / "report.json";
+      std::error_code ec;
+      if (fs::exists(prev, ec)) {
+        try {
+          std::ifstream in(prev);
+          const ordered_json j = ordered_json::parse(in);
+          if (StrAt(j, "command_line_source") == "recorded") line = StrAt(j, "command_line");
+        } catch (const std::exception&) {
+          // An unreadable previous report records nothing.
+        }
+      }
+    }
+    if (line.empty()) {
+      source = "reconstructed";
+      const std::string prob = (fs::path(run.dir) / "problem.yaml").string();
+      if (Kind() == "verify") {
+        line = "quadtune verify PROBLEM --out " + run.dir;
+      } else if (p) {
+        line = "quadtune simulate " + prob + " --out " + run.dir;
+      }
+    }
+    json["command_line"] = line;
+    json["command_line_source"] = source;
+    if (!line.empty()) {
+      s.Paragraph(source == "recorded"
+                      ? "The command that made this run:"
+                      : "The original command line was not recorded; this command remakes the "
+                        "run's simulation from its resolved problem:");
+      s.Code(line);
+    }
+    std::vector<std::string> items;
+    std::set<std::string> versions;
+    for (const auto* j : {&run.metrics, &run.tune, &run.certificate}) {
+      const std::string ver = StrAt(*j, "version");
+      if (!ver.empty()) versions.insert(ver);
+    }
+    items.push_back("quadtune version of the run: " +
+                    (versions.empty() ? std::string("not recorded") : Join({versions.begin(), versions.end()}, ", ")) +
+                    "; of this report: " QUADTUNE_VERSION);
+    if (tuned) {
+      const ordered_json& seed = At(run.tune, "seed");
+      items.push_back("tuning seed: " + (seed.is_number() ? seed.dump() : std::string("not recorded")) +
+                      " (results do not depend on the thread count)");
+    }
+    if (p) {
+      std::vector<std::string> noise;
+      for (const auto& sc : p->scenarios) {
+        if (sc.noise.enabled()) noise.push_back(sc.name + " " + std::to_string(sc.noise.seed));
+      }
+      items.push_back(noise.empty() ? "measurement noise: none (the runs are deterministic)"
+                                    : "measurement-noise seeds: " + Join(noise, ", "));
+      if (certified_present) items.push_back("certificate sample seed: " + std::to_string(p->certify.seed));
+      items.push_back("problem.yaml in the run directory is the resolved problem (every default "
+                      "written out" + std::string(tuned ? ", with the tuned gains" : "") +
+                      "): quadtune simulate " + (fs::path(run.dir) / "problem.yaml").string() +
+                      " remakes the simulation");
+    }
+    if (certified_present) {
+      items.push_back("the certificate: quadtune verify PROBLEM --mode " + StrAt(run.certificate, "mode") +
+                      " --evidence " + StrAt(run.certificate, "evidence") +
+                      "; quadtune check-certificate re-checks its algebra");
+    }
+    items.push_back("inputs read by this report: " + Join(run.inputs, ", "));
+    s.List(items);
+    doc.sections.push_back(std::move(s));
+  }
+
+  void Problem() {
+    if (!p) return;
+    Section s{"problem", "The problem", {}};
+    if (!p->description.empty()) s.Paragraph(p->description);
+    const model::Airframe& a = p->airframe;
+    Table t{"airframe", "Airframe", {"Quantity", "Value"}, {}, ""};
+    t.rows.push_back({C("mass m"), C(Fmt(a.m) + " kg")});
+    t.rows.push_back({C("inertia Jxx, Jyy, Jzz"),
+                      C(Fmt(a.J[0]) + ", " + Fmt(a.J[1]) + ", " + Fmt(a.J[2]) + " kg m^2")});
+    t.rows.push_back({C("gravity g"), C(Fmt(a.g) + " m/s^2")});
+    t.rows.push_back({C("arm length l"), C(Fmt(a.l) + " m")});
+    t.rows.push_back({C("lift coefficient b"), C(Fmt(a.b) + " N s^2")});
+    t.rows.push_back({C("drag coefficient c"), C(Fmt(a.c) + " N m s^2")});
+    t.rows.push_back({C("rotor speed limit w_max"), C(Fmt(a.w_max) + " rad/s")});
+    t.rows.push_back({C("hover thrust m g / max thrust 4 b w_max^2"),
+                      C(Fmt(a.HoverThrust()) + " N / " + Fmt(a.MaxThrust()) + " N (thrust-to-weight " +
+                        Fmt(a.MaxThrust() / a.HoverThrust(), 3) + ")")});
+    s.AddTable(std::move(t));
+    const sim::SimulationOptions& o = p->simulation;
+    std::string sim = std::string(sim::ToString(o.loop)) + " loop, " +
+                      std::string(sim::ToString(o.integrator)) + ", " + Fmt(o.duration) + " s";
+    if (o.integrator == sim::IntegratorType::kRk4) {
+      sim += ", step " + Fmt(o.step) + " s";
+    } else {
+      sim += ", rtol " + Fmt(o.rtol) + ", atol " + Fmt(o.atol);
+    }
+    if (o.loop == sim::LoopType::kSampled) sim += ", control every " + Fmt(o.control_period) + " s (zero-order hold)";
+    s.Paragraph("Controller " + p->controller.type + "; simulation: " + sim + "; metrics every " +
+                Fmt(o.sample_period) + " s, steady-state window from t = " + Fmt(p->metrics.t_ss) +
+                " s; stops at a tilt of " + Fmt(o.tilt_limit * 180.0 / M_PI, 3) + " deg or an error of " +
+                Fmt(o.position_error_limit) + " m.");
+    Table sc{"scenarios", "Scenarios, with the bounds of Assumptions 1 and 2 their formulas give",
+             {"Scenario", "Reference", "Force disturbance d", "Torque disturbance tau_d", "Noise",
+              "Mass scale", "delta_d >= sup||d'|| [m/s^3]", "delta_tau >= sup||tau_d'|| [rad/s^3]",
+              "mu_1 (Assumption 2)"},
+             {},
+             "A jump (a step with rise_time 0) has no derivative bound: Assumption 1 fails for it."};
+    for (const auto& x : p->scenarios) {
+      auto dist = [](const scenario::Disturbance& d) {
+        if (d.IsZero()) return std::string("none");
+        std::vector<std::string> parts;
+        bool constant = false;
+        int sines = 0;
+        for (const auto& ax : d.axes) {
+          constant = constant || ax.offset != 0.0;
+          sines += static_cast<int>(ax.terms.size());
+        }
+        if (constant) {
+          parts.push_back("constant [" + Fmt(d.axes[0].offset) + ", " + Fmt(d.axes[1].offset) + ", " +
+                          Fmt(d.axes[2].offset) + "]");
+        }
+        if (sines > 0) parts.push_back(std::to_string(sines) + " sinusoid(s)");
+        if (!d.steps.empty()) parts.push_back(std::to_string(d.steps.size()) + " step(s)");
+        return Join(parts, " + ");
+      };
+      auto bound = [](double b) {
+        return std::isfinite(b) ? Fmt(b) : std::string("unbounded (a jump)");
+      };
+      sc.rows.push_back(
+          {C(x.name), C(x.reference.kind()), C(dist(x.d)), C(dist(x.tau_d)),
+           C(x.noise.enabled() ? "var q " + Fmt(x.noise.q_variance) + ", q' " + Fmt(x.noise.q_dot_variance)
+                               : "none"),
+           C(Fmt(x.mass_scale)), C(bound(x.d.DerivativeBound())), C(bound(x.tau_d.DerivativeBound())),
+           C(Fmt(x.reference.Bounds().mu1()))});
+    }
+    s.AddTable(std::move(sc));
+    if (p->tuning.present) {
+      const auto& ob = p->tuning.objective;
+      Table g{"problem-goals", "Tuning goals (normalised value = value / target; <= 1 meets the goal)",
+              {"Goal", "Target", "Kind", "Weight"}, {}, ""};
+      for (const auto& x : ob.goals) {
+        g.rows.push_back({C(x.metric), C(WithUnit(Fmt(x.target), x.metric)), C(x.hard ? "hard" : "soft"),
+                          C(x.hard ? "-" : Fmt(x.weight))});
+      }
+      g.note = std::string("Soft goals are combined by their ") +
+               (ob.aggregate == cost::Aggregate::kMax ? "weighted maximum" : "weighted sum") +
+               "; over scenarios each goal takes the " +
+               (ob.over_scenarios == cost::OverScenarios::kWorst ? "worst" : "mean") +
+               " value. Hard goals are constraints.";
+      s.AddTable(std::move(g));
+      Table b{"problem-bounds", "Search box of the tuned gains", {"Parameter", "Min", "Max", "Scale", "Sets"}, {}, ""};
+      for (const auto& q : p->tuning.parameters) {
+        std::vector<std::string> comps;
+        for (int c : q.components) comps.push_back(std::to_string(c));
+        b.rows.push_back({C(q.name), C(Fmt(q.min)), C(Fmt(q.max)), C(q.log ? "log" : "linear"),
+                          C(q.block + "[" + Join(comps, ",") + "]")});
+      }
+      s.AddTable(std::move(b));
+    }
+    doc.sections.push_back(std::move(s));
+  }
+
+  void Results() {
+    if (scenario_metrics.empty()) return;
+    Section s{"results", "Results per scenario", {}};
+    s.Paragraph(std::string("Metrics of metrics.json") + (tuned ? " (tuned gains)" : "") +
+                ", defined in README.md, section Metrics. The steady-state window is t >= " +
+                (p ? Fmt(p->metrics.t_ss) : std::string("t_ss")) + " s.");
+    std::vector<std::string> header = {"Metric"};
+    for (const auto* m : scenario_metrics) header.push_back(StrAt(*m, "scenario"));
+    Table t{"metrics", "", header, {}, ""};
+    struct Row {
+      const char* key;
+      const char* label;
+      bool percent;
+    };
+    const Row rows[] = {
+        {"status", "status", false},
+        {"sim_seconds", "simulated time [s]", false},
+        {"rmse_steady", "steady RMSE ||p - p_r|| [m]", false},
+        {"rmse_steady_axis", "steady RMSE per axis x, y, z [m]", false},
+        {"err_max_steady", "steady max ||p - p_r|| [m]", false},
+        {"dtilde_max_steady", "steady max |d_i - dhat_i| [m/s^2]", false},
+        {"tautilde_max_steady", "steady max |tau_d,i - tauhat_d,i| [rad/s^2]", false},
+        {"thrust_min", "thrust min F [N]", false},
+        {"thrust_max", "thrust max F [N]", false},
+        {"torque_abs_max", "peak |tau_i| [N m]", false},
+        {"tilt_max_deg", "max tilt [deg]", false},
+        {"attitude_error_max", "max ||q - q_d|| [rad]", false},
+        {"settling_time_attitude", "attitude settling time [s]", false},
+        {"input_overshoot_thrust", "thrust overshoot (transient / steady peak - 1)", false},
+        {"saturation_fraction", "samples not flyable (F <= 0 or w_i outside [0, w_max])", true},
+        {"thrust_nonpositive_fraction", "samples with F <= 0", true},
+    };
+    for (const Row& r : rows) {
+      std::vector<Cell> row = {C(r.label)};
+      for (const auto* m : scenario_metrics) {
+        const ordered_json& v = At(*m, r.key);
+        std::string text;
+        Mark mark = Mark::kNone;
+        if (std::string(r.key) == "status") {
+          text = StrAt(*m, "status");
+          mark = text == "ok" ? Mark::kGood : Mark::kBad;
+          if (text != "ok" && !StrAt(*m, "message").empty()) text += " (" + StrAt(*m, "message") + ")";
+        } else if (v.is_null()) {
+          text = "n/a (" + WhyMissing(*m) + ")";
+        } else if (r.percent && v.is_number()) {
+          text = Percent(v.get<double>());
+        } else {
+          text = VecText(v);
+        }
+        if (std::string(r.key) == "settling_time_attitude" && v.is_number() &&
+            !BoolAt(*m, "attitude_settled", true)) {
+          text += " (not settled by the end)";
+        }
+        row.push_back(C(text, mark));
+      }
+      t.rows.push_back(row);
+    }
+    s.AddTable(std::move(t));
+    doc.sections.push_back(std::move(s));
+  }
+
+  void Gains() {
+    if (!p && !tuned) return;
+    Section s{"gains", "Gains", {}};
+    const ordered_json& params = At(run.tune, "parameters");
+    if (params.is_array() && !params.empty()) {
+      Table t{"gains-tuned", "Tuned parameters: initial, tuned and the search box",
+              {"Parameter", "Initial", "Tuned", "Change", "Min", "Max", "Scale", "At a bound"}, {}, ""};
+      int at = 0;
+      for (const auto& q : params) {
+        const auto x0 = NumAt(q, "initial"), x = NumAt(q, "tuned"), lo = NumAt(q, "min"), hi = NumAt(q, "max");
+        std::string change = "n/a";
+        if (x0 && x && *x0 != 0.0) {
+          char buf[32];
+          std::snprintf(buf, sizeof buf, "%+.0f%%", 100.0 * (*x - *x0) / std::fabs(*x0));
+          change = buf;
+        }
+        Cell bound = C("no");
+        if (BoolAt(q, "at_bound")) {
+          ++at;
+          const bool at_min = x && lo && hi && std::fabs(*x - *lo) <= std::fabs(*x - *hi);
+          bound = C(at_min ? "at min" : "at max", Mark::kWarn);
+        }
+        t.rows.push_back({C(StrAt(q, "name")), C(Opt(x0, "")), C(Opt(x, "")), C(change), C(Opt(lo, "")),
+                          C(Opt(hi, "")), C(StrAt(q, "scale")), bound});
+      }
+      t.note = at == 0 ? "No tuned parameter ends at a bound of its box."
+                       : std::to_string(at) +
+                             " parameter(s) end at a bound: the optimum may lie outside the box; "
+                             "widen it and tune again.";
+      s.AddTable(std::move(t));
+    }
+    if (p) {
+      control::ControllerSpec spec = p->controller;
+      std::vector<std::string> header = {"Gain block", tuned ? "Tuned values" : "Values"};
+      if (tuned) header.push_back("Initial values");
+      Table t{"gains-all", "Every gain of the " + spec.type + " controller" + (tuned ? " (problem.yaml holds the tuned ones)" : ""),
+              header, {}, ""};
+      for (const auto& b : control::GainBlocks(&spec)) {
+        std::vector<std::string> vals;
+        for (int i = 0; i < b.size; ++i) vals.push_back(Fmt(b.data[i]));
+        std::vector<Cell> row = {C(b.name), C(Join(vals, ", "))};
+        if (tuned) row.push_back(C(VecText(At(At(run.tune, "initial_gains"), b.name))));
+        t.rows.push_back(row);
+      }
+      s.AddTable(std::move(t));
+    }
+    const ordered_json& structural = At(run.tune, "theorem_structural_conditions");
+    if (structural.is_array() && !structural.empty()) {
+      int holds = 0;
+      std::vector<std::string> failing;
+      for (const auto& c : structural) {
+        if (BoolAt(c, "holds")) {
+          ++holds;
+        } else {
+          failing.push_back(StrAt(c, "name"));
+        }
+      }
+      s.Paragraph("Structural conditions of Theorem 1 on the gains (imposed on the search): " +
+                  std::to_string(holds) + " of " + std::to_string(structural.size()) + " hold" +
+                  (failing.empty() ? "." : "; failing: " + Join(failing, ", ") + "."));
+    }
+    doc.sections.push_back(std::move(s));
+  }
+
+  void GoalsSection() {
+    const std::vector<GoalRow> goals = Goals();
+    if (goals.empty()) return;
+    Section s{"goals", "Goals", {}};
+    std::vector<std::string> header = {"Goal", "Kind", "Target"};
+    if (tuned) header.push_back("Initial");
+    header.push_back(tuned ? "Tuned" : "Value");
+    header.push_back("Normalised");
+    header.push_back("Margin");
+    header.push_back("Met");
+    const bool per_scenario = scenario_metrics.size() > 1;
+    if (per_scenario) {
+      for (const auto* m : scenario_metrics) header.push_back(StrAt(*m, "scenario"));
+    }
+    Table t{"goals-table", "", header, {}, ""};
+    for (const auto& g : goals) {
+      std::vector<Cell> row = {C(g.metric), C(g.hard ? "hard" : "soft"), C(WithUnit(Fmt(g.target), g.metric))};
+      if (tuned) row.push_back(C(WithUnit(Opt(g.initial, "run failed"), g.metric)));
+      row.push_back(C(WithUnit(Opt(g.value, "run failed"), g.metric)));
+      if (g.value) {
+        const double nv = *g.value / g.target;
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%+.3g", 1.0 - nv);
+        row.push_back(C(Fmt(nv, 3)));
+        row.push_back(C(buf));
+      } else {
+        row.push_back(C("n/a (run failed)"));
+        row.push_back(C("n/a (run failed)"));
+      }
+      if (g.met) {
+        row.push_back(C(*g.met ? "yes" : "no", *g.met ? Mark::kGood : (g.hard ? Mark::kBad : Mark::kWarn)));
+      } else {
+        row.push_back(C("n/a", Mark::kBad));
+      }
+      if (per_scenario) {
+        for (std::size_t k = 0; k < g.per_scenario.size(); ++k) {
+          row.push_back(C(WithUnit(Opt(g.per_scenario[k], WhyMissing(*scenario_metrics[k])), g.metric)));
+        }
+      }
+      t.rows.push_back(row);
+    }
+    t.note = "Normalised value = value / target (<= 1 meets the goal); margin = 1 - normalised "
+             "(> 0 met, < 0 missed by that share of the target)." +
+             std::string(per_scenario ? " The scenario columns are the run's gains per scenario; the "
+                                        "value column combines them as the objective does."
+                                      : "");
+    s.AddTable(std::move(t));
+    doc.sections.push_back(std::move(s));
+  }
+
+  void Tuning() {
+    if (!tuned) return;
+    Section s{"tuning", "Tuning", {}};
+    const ordered_json& stages = At(run.tune, "stages");
+    Table t{"tuning-stages", "Stages (over all starts)", {"Stage", "Algorithm", "Evaluations", "Best cost", "Termination"}, {}, ""};
+    int k = 0;
+    for (const auto& st : stages) {
+      const ordered_json& ev = At(st, "evaluations");
+      t.rows.push_back({C(std::to_string(k++)), C(StrAt(st, "algorithm")),
+                        C(ev.is_number() ? ev.dump() : "n/a"),
+                        C(Opt(NumAt(st, "best_cost"), "no feasible point")), C(StrAt(st, "termination"))});
+    }
+    const ordered_json& ev = At(run.tune, "evaluations");
+    const ordered_json& rep = At(run.tune, "replayed_from_journal");
+    t.note = "Evaluations in all: " + (ev.is_number() ? ev.dump() : std::string("n/a")) +
+             (rep.is_number() && rep.get<long long>() > 0 ? " (" + rep.dump() + " replayed from the journal)" : "") +
+             "; starts: " + std::to_string(At(run.tune, "starts").size()) + ".";
+    s.AddTable(std::move(t));
+    if (auto f = ConvergenceFigure()) s.AddFigure(*f);
+    if (auto f = ParetoFigure()) s.AddFigure(*f);
+    const ordered_json& pareto = At(run.tune, "pareto");
+    if (pareto.is_array() && !pareto.empty()) {
+      Table pt{"pareto-table", "Pareto set (feasible and non-dominated evaluations), by steady RMSE",
+               {"#", "Steady RMSE [m]", "Peak |tau| [N m]", "Peak thrust [N]", "Cost"}, {}, ""};
+      const std::size_t shown = std::min<std::size_t>(pareto.size(), 12);
+      for (std::size_t i = 0; i < shown; ++i) {
+        const auto& e = pareto[i];
+        pt.rows.push_back({C(std::to_string(i + 1)), C(Opt(NumAt(e, "rmse_steady"), "")),
+                           C(Opt(NumAt(e, "torque_abs_max"), "")), C(Opt(NumAt(e, "thrust_max"), "")),
+                           C(Opt(NumAt(e, "cost"), "not finite"))});
+      }
+      if (shown < pareto.size()) {
+        pt.note = std::to_string(shown) + " of " + std::to_string(pareto.size()) +
+                  " points shown; tune.json lists all, with their gains.";
+      } else {
+        pt.note = "tune.json lists their gains.";
+      }
+      s.AddTable(std::move(pt));
+    }
+    doc.sections.push_back(std::move(s));
+  }
+
+  std::string ConditionValue(const ordered_json& c, const std::string& key) const {
+    const auto v = NumAt(c, key);
+    if (v) return Fmt(*v);
+    bool unbounded = false;
+    for (const char* k : {"beta_1", "beta_2", "psi_max", "y_max"}) {
+      unbounded = unbounded || BoolAt(At(At(run.certificate, "constants"), k), "unbounded");
+    }
+    return unbounded ? "n/a (not finite: the suprema are unbounded)" : "n/a (not finite)";
+  }
+
+  void Certificate() {
+    if (!certified_present) return;
+    const ordered_json& c = run.certificate;
+    Section s{"certificate", "Certificate (Theorem 1 of Ha & Park)", {}};
+    const std::string v = StrAt(c, "verdict", "unknown");
+    s.Paragraph("Verdict: " + std::string(v == "certified" ? "CERTIFIED" : v == "not_certified" ? "NOT CERTIFIED" : "UNKNOWN") +
+                " (mode " + StrAt(c, "mode") + ", evidence " + StrAt(c, "evidence") + "). " +
+                StrAt(c, "explanation"));
+    if (!CertificateGainsMatch()) {
+      s.Paragraph("Caution: the gains of certificate.json differ from the gains of problem.yaml; "
+                  "this certificate is about other gains.");
+    }
+    Table conds{"certificate-conditions", "Conditions", {"Condition", "lambda_min", "Margin", "Holds"}, {}, ""};
+    for (const auto& k : At(c, "conditions")) {
+      const bool holds = BoolAt(k, "holds");
+      conds.rows.push_back({C(StrAt(k, "name")),
+                            C(At(k, "lambda_min").is_number() ? Fmt(At(k, "lambda_min").get<double>()) : "-"),
+                            C(ConditionValue(k, "margin")), C(holds ? "yes" : "no", holds ? Mark::kGood : Mark::kBad)});
+    }
+    conds.note = "A margin > 0 holds; lambda_min is the smallest eigenvalue of the condition's matrix "
+                 "where it has one ('-': a scalar condition).";
+    s.AddTable(std::move(conds));
+    const ordered_json& k = At(c, "constants");
+    Table ct{"certificate-constants", "Constants and their evidence", {"Constant", "Value", "Evidence", "Detail"}, {}, ""};
+    const std::vector<std::pair<std::string, std::string>> names = {
+        {"delta_d", "delta_d >= sup ||d'|| [m/s^3]"},
+        {"delta_tau", "delta_tau >= sup ||tau_d'|| [rad/s^3]"},
+        {"mu_1", "mu_1 (Assumption 2)"},
+        {"beta_1", "beta_1 >= sup ||alpha_1'||"},
+        {"beta_2", "beta_2 >= sup ||alpha_2'||"},
+        {"psi_max", "Psi_max >= sup zeta^2 (1 + thetabar^2)"},
+        {"y_max", "y_max >= sup max(sec^2 phi, sec^2 theta)"},
+        {"eps", "eps"},
+        {"mu_2", "mu_2 (invariant level of V_T)"},
+        {"zeta_ref_min", "zeta_ref_min [m/s^2]"},
+        {"e_pz0_max", "max |e_p,z(0)| [m]"}};
+    for (const auto& [key, label] : names) {
+      const ordered_json& e = At(k, key);
+      if (e.is_null()) continue;
+      std::string value;
+      if (BoolAt(e, "unbounded")) {
+        value = "unbounded";
+      } else {
+        value = Opt(NumAt(e, "value"), "not finite");
+      }
+      std::vector<std::string> detail;
+      if (!StrAt(e, "scenario").empty()) detail.push_back("scenario " + StrAt(e, "scenario"));
+      if (NumAt(e, "t")) detail.push_back("at t = " + Fmt(*NumAt(e, "t")) + " s");
+      if (!StrAt(e, "found_by").empty()) detail.push_back("found by " + StrAt(e, "found_by"));
+      if (NumAt(e, "samples")) detail.push_back(Fmt(*NumAt(e, "samples"), 8) + " samples");
+      if (StrAt(e, "evidence") == "declared" && NumAt(e, "formula_value")) {
+        detail.push_back("the formulas give " + Fmt(*NumAt(e, "formula_value")));
+      }
+      if (key == "mu_2" && At(e, "trials").is_array()) {
+        detail.push_back(std::to_string(At(e, "trials").size()) + " mu_2 trials");
+      }
+      if (!StrAt(e, "note").empty()) detail.push_back(StrAt(e, "note"));
+      ct.rows.push_back({C(label), C(value), C(StrAt(e, "evidence")), C(Join(detail, "; "))});
+    }
+    s.AddTable(std::move(ct));
+    // The bound beside the error seen.
+    std::optional<double> seen;
+    std::string seen_from;
+    for (const auto* m : scenario_metrics) {
+      const auto e = NumAt(*m, "err_max_steady");
+      if (e && (!seen || *e > *seen)) {
+        seen = e;
+        seen_from = "metrics.json, scenario " + StrAt(*m, "scenario");
+      }
+    }
+    if (!seen) {
+      for (const auto& r : At(At(c, "refutation"), "runs")) {
+        const auto e = NumAt(r, "steady_error_max");
+        if (e && (!seen || *e > *seen)) {
+          seen = e;
+          seen_from = "the certificate's refutation run, scenario " + StrAt(r, "scenario");
+        }
+      }
+    }
+    Table sum{"certificate-summary", "Result", {"Quantity", "Value"}, {}, ""};
+    sum.rows.push_back({C("c0 (decay rate)"), C(ConditionValue(c, "c0") + (StrAt(c, "binding_condition").empty() ? "" : "; binding: " + StrAt(c, "binding_condition")))});
+    sum.rows.push_back({C("c1"), C(ConditionValue(c, "c1") + (StrAt(c, "dominant_c1_term").empty() ? "" : "; dominant term: " + StrAt(c, "dominant_c1_term")))});
+    sum.rows.push_back({C("mu_0 (ultimate level of V_T)"), C(ConditionValue(c, "mu_0"))});
+    sum.rows.push_back({C("mu_2"), C(Opt(NumAt(At(k, "mu_2"), "value"), "not found"))});
+    sum.rows.push_back({C("V_T(0)"), C(Opt(NumAt(c, "V_T0"), "") + (StrAt(c, "V_T0_scenario").empty() ? "" : " (scenario " + StrAt(c, "V_T0_scenario") + ")"))});
+    const auto bound = NumAt(c, "position_bound");
+    sum.rows.push_back({C("position bound: ultimately ||p - p_r|| <="),
+                        C(bound ? Fmt(*bound) + " m" : ConditionValue(c, "position_bound"))});
+    if (seen) {
+      Mark mk = Mark::kNone;
+      std::string text = Fmt(*seen) + " m (" + seen_from + ")";
+      if (bound && v == "certified") {
+        mk = *seen <= *bound ? Mark::kGood : Mark::kBad;
+        text += *seen <= *bound ? "; within the bound (" + Fmt(*seen / *bound, 2) + " of it)" : "; ABOVE the bound";
+      }
+      sum.rows.push_back({C("max steady ||p - p_r|| seen in simulation"), C(text, mk)});
+    }
+    s.AddTable(std::move(sum));
+    // Refutation.
+    const ordered_json& ref = At(c, "refutation");
+    Table rt{"certificate-refutation", "Refutation: V_T along simulated runs must stay below max(V_T(0), mu_2)",
+             {"Scenario", "Status", "Noise", "V_T(0)", "max V_T", "Bound", "Steady max ||e_p|| [m]"}, {}, ""};
+    for (const auto& r : At(ref, "runs")) {
+      rt.rows.push_back({C(StrAt(r, "scenario")), C(StrAt(r, "status")), C(BoolAt(r, "noisy") ? "yes" : "no"),
+                         C(Opt(NumAt(r, "V_T0"), "")), C(Opt(NumAt(r, "max_V_T"), "")),
+                         C(Opt(NumAt(r, "V_T_bound"), "")), C(Opt(NumAt(r, "steady_error_max"), ""))});
+    }
+    const ordered_json& viol = At(ref, "violations");
+    rt.note = std::string(BoolAt(ref, "checked") ? "Checked" : "Not checked (the certificate does not hold, so there is nothing to refute)") +
+              "; violations: " + (viol.is_array() && !viol.empty() ? Join(viol.get<std::vector<std::string>>(), "; ") : std::string("none")) + ".";
+    s.AddTable(std::move(rt));
+    s.AddTable(Ledger());
+    doc.sections.push_back(std::move(s));
+  }
+
+  /// Each assumption Theorem 1 rests on, and how this run stands on it.
+  Table Ledger() const {
+    const ordered_json& k = At(run.certificate, "constants");
+    Table t{"assumption-ledger", "Assumption ledger", {"Assumption", "Status", "How"}, {}, ""};
+    auto bound_row = [&](const std::string& label, const std::string& key, const std::string& unit) {
+      const ordered_json& e = At(k, key);
+      const std::string ev = StrAt(e, "evidence");
+      const auto v = NumAt(e, "value");
+      if (!v) {
+        t.rows.push_back({C(label), C("violated", Mark::kBad), C("no finite bound (a jump in the signal)")});
+      } else if (ev == "formula") {
+        t.rows.push_back({C(label), C("checked", Mark::kGood),
+                          C("exact bound " + Fmt(*v) + " " + unit + " from the scenario formulas")});
+      } else if (ev == "declared") {
+        t.rows.push_back({C(label), C("assumed", Mark::kWarn),
+                          C("declared " + Fmt(*v) + " " + unit + " in the certify section; the formulas give " +
+                            Opt(NumAt(e, "formula_value"), ""))});
+      } else {
+        t.rows.push_back({C(label), C(ev.empty() ? "unknown" : ev, Mark::kWarn), C(Opt(v, ""))});
+      }
+    };
+    bound_row("Assumption 1: ||d'|| <= delta_d", "delta_d", "m/s^3");
+    bound_row("Assumption 1: ||tau_d'|| <= delta_tau", "delta_tau", "rad/s^3");
+    bound_row("Assumption 2: reference and its first three derivatives bounded (mu_1)", "mu_1", "");
+    const std::vector<std::pair<std::string, std::string>> sups = {
+        {"beta_1", "beta_1 >= sup ||alpha_1'||"},
+        {"beta_2", "beta_2 >= sup ||alpha_2'||"},
+        {"psi_max", "Psi_max >= sup zeta^2 (1 + thetabar^2)"},
+        {"y_max", "y_max >= sup max(sec^2 phi, sec^2 theta)"}};
+    for (const auto& [key, label] : sups) {
+      const ordered_json& e = At(k, key);
+      if (e.is_null()) continue;
+      const std::string ev = StrAt(e, "evidence");
+      if (BoolAt(e, "unbounded") || !NumAt(e, "value")) {
+        t.rows.push_back({C(label), C("fails", Mark::kBad), C("unbounded on the set: " + StrAt(e, "note", "no finite supremum"))});
+      } else if (ev == "trajectory") {
+        t.rows.push_back({C(label), C("bounded numerically", Mark::kWarn),
+                          C("sup along the simulated runs only (" + Fmt(*NumAt(e, "value")) +
+                            "): not a bound over the invariant set")});
+      } else {
+        t.rows.push_back({C(label), C("bounded numerically", Mark::kWarn),
+                          C("largest of " + Opt(NumAt(e, "samples"), "", 8) +
+                            " sampled and locally maximised points of the set (" + Fmt(*NumAt(e, "value")) +
+                            "): an estimate from below of the true supremum, not a proof")});
+      }
+    }
+    {
+      const auto vt0 = NumAt(run.certificate, "V_T0");
+      const auto mu2 = NumAt(At(k, "mu_2"), "value");
+      if (vt0 && mu2) {
+        const bool ok = *vt0 <= *mu2;
+        t.rows.push_back({C("V_T(0) <= mu_2 (the run starts inside the invariant set)"),
+                          C(ok ? "checked" : "violated", ok ? Mark::kGood : Mark::kBad),
+                          C("V_T(0) = " + Fmt(*vt0) + ", mu_2 = " + Fmt(*mu2))});
+      } else {
+        t.rows.push_back({C("V_T(0) <= mu_2 (the run starts inside the invariant set)"), C("not evaluated", Mark::kWarn),
+                          C("V_T(0) = " + Opt(vt0, "") + ", mu_2 = " + Opt(mu2, "not found"))});
+      }
+    }
+    // What the theorem does not model.
+    std::optional<double> sat;
+    for (const auto* m : scenario_metrics) {
+      const auto v = NumAt(*m, "saturation_fraction");
+      if (v) sat = sat ? std::max(*sat, *v) : *v;
+    }
+    if (sat) {
+      t.rows.push_back({C("No actuator saturation (the theorem's plant has no rotors)"),
+                        C(*sat == 0.0 ? "assumed; holds in simulation" : "not covered", *sat == 0.0 ? Mark::kInfo : Mark::kBad),
+                        C(*sat == 0.0 ? "no sample of the simulated runs saturates a rotor"
+                                      : Percent(*sat) + " of the simulated samples are not flyable; the "
+                                        "certificate says nothing about a saturated vehicle")});
+    } else {
+      t.rows.push_back({C("No actuator saturation (the theorem's plant has no rotors)"), C("assumed", Mark::kWarn),
+                        C("not modelled by the theorem; no simulation in this run to check it")});
+    }
+    if (p) {
+      std::vector<std::string> noisy, scaled;
+      for (const auto& sc : p->scenarios) {
+        if (sc.noise.enabled()) noisy.push_back(sc.name);
+        if (sc.mass_scale != 1.0) scaled.push_back(sc.name);
+      }
+      t.rows.push_back({C("Exact measurements of q and q'"),
+                        C(noisy.empty() ? "holds" : "not covered", noisy.empty() ? Mark::kGood : Mark::kWarn),
+                        C(noisy.empty() ? "no scenario has measurement noise"
+                                        : "scenarios with noise: " + Join(noisy, ", ") + " (outside the theorem's model)")});
+      t.rows.push_back({C("Controller model = plant (m, J known)"),
+                        C(scaled.empty() ? "holds" : "not covered", scaled.empty() ? Mark::kGood : Mark::kWarn),
+                        C(scaled.empty() ? "every scenario flies the nominal mass"
+                                         : "mass_scale != 1 in: " + Join(scaled, ", "))});
+    }
+    t.note = "checked: exact; bounded numerically: computed by sampling or simulation, not proved; "
+             "assumed: taken as given; not covered: outside the theorem's model.";
+    return t;
+  }
+
+  // -- Figures --------------------------------------------------------------------------------
+
+  static constexpr std::size_t kMaxPoints = 1500;
+
+  Series FromColumns(const TraceTable& t, const std::string& xc, const std::vector<std::string>& ycols,
+                     const std::function<double(const std::vector<double>&)>& f, std::string title,
+                     SeriesKind kind, int style) const {
+    Series s;
+    s.title = std::move(title);
+    s.kind = kind;
+    s.style = style;
+    const auto* x = t.Column(xc);
+    std::vector<const std::vector<double>*> ys;
+    for (const auto& c : ycols) ys.push_back(t.Column(c));
+    if (!x || std::any_of(ys.begin(), ys.end(), [](auto* y) { return y == nullptr; })) return s;
+    std::vector<double> vals(ys.size());
+    for (std::size_t i = 0; i < x->size(); ++i) {
+      for (std::size_t k = 0; k < ys.size(); ++k) vals[k] = (*ys[k])[i];
+      s.x.push_back((*x)[i]);
+      s.y.push_back(f(vals));
+    }
+    Decimate(&s.x, &s.y, kMaxPoints);
+    return s;
+  }
+
+  Series Col(const TraceTable& t, const std::string& xc, const std::string& yc, std::string title,
+             SeriesKind kind, int style) const {
+    return FromColumns(t, xc, {yc}, [](const std::vector<double>& v) { return v[0]; }, std::move(title), kind, style);
+  }
+
+  static Series HLine(double t0, double t1, double y, std::string title) {
+    Series s;
+    s.title = std::move(title);
+    s.kind = SeriesKind::kLimit;
+    s.x = {t0, t1};
+    s.y = {y, y};
+    return s;
+  }
+
+  std::string TraceCaption() const {
+    std::vector<std::string> parts;
+    for (std::size_t i = 0; i < run.traces.size(); ++i) {
+      parts.push_back("\"" + run.traces[i].label + "\" " + run.traces[i].source);
+    }
+    std::string scen = run.traces.empty() ? "" : run.traces.front().scenario;
+    return "Scenario " + scen + "; " + Join(parts, "; ") + ".";
+  }
+
+  /// Panels of one signal per axis, one series per trace.
+  Panel AxisPanel(const std::string& title, const std::string& ylabel, const std::string& col,
+                  const std::string& desired_col = "") const {
+    Panel pn;
+    pn.title = title;
+    pn.xlabel = "t [s]";
+    pn.ylabel = ylabel;
+    for (std::size_t i = 0; i < run.traces.size(); ++i) {
+      pn.series.push_back(Col(run.traces[i], "t_s", col, run.traces[i].label, SeriesKind::kLine, static_cast<int>(i)));
+    }
+    if (!desired_col.empty() && !run.traces.empty()) {
+      pn.series.push_back(Col(run.traces.front(), "t_s", desired_col,
+                             "desired" + (run.traces.size() > 1 ? " (" + run.traces.front().label + ")" : std::string()),
+                             SeriesKind::kReference, 0));
+    }
+    return pn;
+  }
+
+  void TraceFigures(Section& s) {
+    if (run.traces.empty()) return;
+    const TraceTable& t0 = run.traces.front();
+    const auto* tcol = t0.Column("t_s");
+    if (!tcol || tcol->empty()) {
+      notes.push_back("the trace has no rows: the time-response figures are left out");
+      return;
+    }
+    const double tmin = tcol->front(), tmax = tcol->back();
+    const std::string cap = TraceCaption();
+    const int n = static_cast<int>(run.traces.size());
+    auto line = [&](const TraceTable& t, int i, const std::string& xc, const std::string& yc) {
+      return Col(t, xc, yc, t.label, SeriesKind::kLine, i);
+    };
+    {  // Paper Figure 2: the trajectory.
+      FigureSpec f{"trajectory", "Trajectory", "", 1, 2, 1000, 470, {}};
+      Panel xy{"x-y plane", "x [m]", "y [m]", {}, true, false, false, {}, {}};
+      Panel xz{"x-z plane", "x [m]", "z [m]", {}, false, false, false, {}, {}};
+      xy.series.push_back(Col(t0, "xr_m", "yr_m", "reference", SeriesKind::kReference, 0));
+      xz.series.push_back(Col(t0, "xr_m", "zr_m", "reference", SeriesKind::kReference, 0));
+      for (int i = 0; i < n; ++i) {
+        xy.series.push_back(line(run.traces[static_cast<std::size_t>(i)], i, "x_m", "y_m"));
+        xz.series.push_back(line(run.traces[static_cast<std::size_t>(i)], i, "x_m", "z_m"));
+      }
+      f.panels = {xy, xz};
+      f.caption = "Position p against the reference p_r (dotted), projected on the x-y plane (equal scales) and the x-z plane (paper Figure 2). " + cap;
+      AddFigure(s, f);
+    }
+    {  // Figure 3: position errors.
+      FigureSpec f{"position_error", "Position errors", "", 3, 1, 900, 720, {}};
+      f.panels = {AxisPanel("e_x = x - x_r", "e_x [m]", "ex_m"), AxisPanel("e_y = y - y_r", "e_y [m]", "ey_m"),
+                  AxisPanel("e_z = z - z_r", "e_z [m]", "ez_m")};
+      f.caption = "Tracking errors p - p_r per axis (paper Figure 3). " + cap;
+      AddFigure(s, f);
+    }
+    {  // Figure 4: Euler angles with the desired ones.
+      FigureSpec f{"attitude", "Euler angles", "", 3, 1, 900, 720, {}};
+      f.panels = {AxisPanel("roll φ", "φ [rad]", "phi_rad", "phi_d_rad"),
+                  AxisPanel("pitch θ", "θ [rad]", "theta_rad", "theta_d_rad"),
+                  AxisPanel("yaw ψ", "ψ [rad]", "psi_rad", "psi_d_rad")};
+      f.caption = "Roll, pitch and yaw with the desired angles q_d = (atan ᾱ11, atan ᾱ12, ψ_r) of the law (dotted; paper Figure 4). " + cap;
+      AddFigure(s, f);
+    }
+    {  // Attitude errors.
+      FigureSpec f{"attitude_error", "Attitude errors", "", 3, 1, 900, 720, {}};
+      const char* names[3][3] = {{"φ - φ_d", "phi_rad", "phi_d_rad"},
+                                 {"θ - θ_d", "theta_rad", "theta_d_rad"},
+                                 {"ψ - ψ_d (wrapped)", "psi_rad", "psi_d_rad"}};
+      for (const auto& nm : names) {
+        Panel pn{nm[0], "t [s]", std::string(nm[0]) + " [rad]", {}, false, false, false, {}, {}};
+        if (std::string(nm[1]) == "psi_rad") pn.ylabel = "ψ - ψ_d [rad]";
+        for (int i = 0; i < n; ++i) {
+          pn.series.push_back(FromColumns(run.traces[static_cast<std::size_t>(i)], "t_s", {nm[1], nm[2]},
+                                         [](const std::vector<double>& v) {
+                                           return std::remainder(v[0] - v[1], 2.0 * M_PI);
+                                         },
+                                         run.traces[static_cast<std::size_t>(i)].label, SeriesKind::kLine, i));
+        }
+        f.panels.push_back(pn);
+      }
+      f.caption = "Attitude errors q - q_d, the yaw error wrapped to (-π, π] (paper Figure 4). " + cap;
+      AddFigure(s, f);
+    }
+    {  // Figure 5: observer errors.
+      FigureSpec f{"observer_errors", "Disturbance-observer errors", "", 3, 2, 1000, 760, {}};
+      const char* ax[3] = {"1", "2", "3"};
+      for (int k = 0; k < 3; ++k) {
+        f.panels.push_back(AxisPanel(std::string("force-observer error, axis ") + ax[k],
+                                     std::string("d_") + ax[k] + " - d\u0302_" + ax[k] + " [m/s^2]",
+                                     std::string("dtilde") + ax[k]));
+        f.panels.push_back(AxisPanel(std::string("torque-observer error, axis ") + ax[k],
+                                     std::string("τ_{d") + ax[k] + "} - τ\u0302_{d" + ax[k] + "} [rad/s^2]",
+                                     std::string("tautilde") + ax[k]));
+      }
+      f.caption = "Force-observer errors d - d̂ (left) and torque-observer errors τ_d - τ̂_d (right) (paper Figure 5). " + cap;
+      AddFigure(s, f);
+    }
+    {  // Figure 6: inputs.
+      FigureSpec f{"inputs", "Control inputs", "", 2, 2, 1000, 640, {}};
+      Panel F = AxisPanel("thrust F", "F [N]", "F_N");
+      if (p) {
+        F.series.push_back(HLine(tmin, tmax, p->airframe.MaxThrust(), "4 b w_max^2"));
+        F.series.push_back(HLine(tmin, tmax, 0.0, "F = 0"));
+      }
+      f.panels = {F, AxisPanel("torque τ_1", "τ_1 [N m]", "tau1_Nm"), AxisPanel("torque τ_2", "τ_2 [N m]", "tau2_Nm"),
+                  AxisPanel("torque τ_3", "τ_3 [N m]", "tau3_Nm")};
+      f.caption = "Commanded thrust F and torques τ (paper Figure 6); the thrust limits of four rotors are dash-dotted. " + cap;
+      AddFigure(s, f);
+    }
+    {  // Rotor speeds against their limits.
+      FigureSpec f{"rotor_speeds", "Squared rotor speeds", "", 2, 2, 1000, 640, {}};
+      for (int r = 1; r <= 4; ++r) {
+        const std::string c = "w" + std::to_string(r) + "_sq";
+        Panel pr = AxisPanel("rotor " + std::to_string(r), "w_" + std::to_string(r) + "^2 [rad^2/s^2]", c);
+        if (p) {
+          pr.series.push_back(HLine(tmin, tmax, p->airframe.w_max * p->airframe.w_max, "w_max^2"));
+          pr.series.push_back(HLine(tmin, tmax, 0.0, "0"));
+        }
+        f.panels.push_back(pr);
+      }
+      f.caption = "Squared rotor speeds w_i^2 that the inverse mixer (3) needs for the commanded (F, τ), against 0 and w_max^2" +
+                  (p ? " = " + Fmt(p->airframe.w_max * p->airframe.w_max) + " rad^2/s^2 (w_max = " + Fmt(p->airframe.w_max) + " rad/s)" : std::string()) +
+                  "; outside that band the command is not flyable. " + cap;
+      AddFigure(s, f);
+    }
+    {  // Velocities.
+      FigureSpec f{"velocities", "Linear and angular velocities", "", 3, 2, 1000, 760, {}};
+      const char* lin[3][2] = {{"vx_mps", "x"}, {"vy_mps", "y"}, {"vz_mps", "z"}};
+      const char* ang[3][2] = {{"phi_dot_radps", "φ"}, {"theta_dot_radps", "θ"}, {"psi_dot_radps", "ψ"}};
+      for (int k = 0; k < 3; ++k) {
+        f.panels.push_back(AxisPanel(std::string("velocity ") + lin[k][1], std::string("d") + lin[k][1] + "/dt [m/s]", lin[k][0]));
+        f.panels.push_back(AxisPanel(std::string("rate ") + ang[k][1], std::string("d") + ang[k][1] + "/dt [rad/s]", ang[k][0]));
+      }
+      f.caption = "Linear velocities p' (left) and Euler-angle rates q' (right). " + cap;
+      AddFigure(s, f);
+    }
+  }
+
+  std::optional<Figure> ConvergenceFigure() {
+    const ordered_json& conv = At(run.tune, "convergence");
+    if (!conv.is_array() || conv.empty()) return std::nullopt;
+    // Global evaluation number: the initial point is 0, start s's evaluation i is
+    // 1 + (evaluations of starts before s) + i.
+    std::vector<long long> offset;
+    long long acc = 1;
+    for (const auto& st : At(run.tune, "starts")) {
+      offset.push_back(acc);
+      acc += At(st, "evaluations").is_number() ? At(st, "evaluations").get<long long>() : 0;
+    }
+    Series steps;
+    steps.title = "best cost so far";
+    steps.kind = SeriesKind::kSteps;
+    steps.style = 6;
+    std::map<int, Series> by_stage;
+    double lo = INFINITY, hi = -INFINITY;
+    for (const auto& c : conv) {
+      const int start = At(c, "start").is_number() ? At(c, "start").get<int>() : -1;
+      const int index = At(c, "index").is_number() ? At(c, "index").get<int>() : 0;
+      const int stage = At(c, "stage").is_number() ? At(c, "stage").get<int>() : -1;
+      const auto cost = NumAt(c, "best_cost");
+      if (!cost) continue;
+      const double x = start < 0 ? 0.0
+                       : static_cast<double>((static_cast<std::size_t>(start) < offset.size() ? offset[static_cast<std::size_t>(start)] : 1) + index);
+      steps.x.push_back(x);
+      steps.y.push_back(*cost);
+      lo = std::min(lo, *cost);
+      hi = std::max(hi, *cost);
+      Series& s = by_stage[stage];
+      if (s.title.empty()) {
+        const ordered_json& stages = At(run.tune, "stages");
+        s.title = stage < 0 ? "initial gains"
+                            : "stage " + std::to_string(stage) +
+                                  (stage < static_cast<int>(stages.size()) ? " " + StrAt(stages[static_cast<std::size_t>(stage)], "algorithm") : "");
+        s.kind = SeriesKind::kPoints;
+        s.style = stage + 1;
+      }
+      s.x.push_back(x);
+      s.y.push_back(*cost);
+    }
+    if (steps.x.empty()) return std::nullopt;
+    const auto total = At(run.tune, "evaluations");
+    if (total.is_number()) {
+      steps.x.push_back(total.get<double>());
+      steps.y.push_back(steps.y.back());
+    }
+    Panel pn{"best cost against evaluations", "evaluation (all starts, in start order)", "best cost (soft goals, normalised)",
+            {steps}, false, lo > 0 && hi / lo > 10.0, false, {}, {}};
+    for (auto& [k, s] : by_stage) pn.series.push_back(s);
+    FigureSpec f{"convergence", "Tuning convergence", "", 1, 1, 900, 460, {pn}};
+    f.caption = "The best feasible cost found so far against the evaluation count; markers show where it "
+                "improved and in which stage. Starts run one after the other on this axis.";
+    return Render(f);
+  }
+
+  std::optional<Figure> ParetoFigure() {
+    const ordered_json& pareto = At(run.tune, "pareto");
+    if (!pareto.is_array() || pareto.empty()) return std::nullopt;
+    Series front{"Pareto set (feasible, non-dominated)", {}, {}, SeriesKind::kPoints, 2};
+    for (const auto& e : pareto) {
+      const auto x = NumAt(e, "rmse_steady"), y = NumAt(e, "torque_abs_max");
+      if (x && y) {
+        front.x.push_back(*x);
+        front.y.push_back(*y);
+      }
+    }
+    if (front.x.empty()) return std::nullopt;
+    Panel pn{"steady RMSE against peak torque", "steady RMSE ||p - p_r|| [m]", "peak |τ_i| [N m]", {front}, false, false, false, {}, {}};
+    std::optional<double> r1, r0, q1, q0;
+    for (const auto& g : At(run.tune, "goals")) {
+      if (StrAt(g, "metric") == "rmse_steady") {
+        r1 = NumAt(g, "tuned");
+        r0 = NumAt(g, "initial");
+      }
+      if (StrAt(g, "metric") == "torque_abs_max") {
+        q1 = NumAt(g, "tuned");
+        q0 = NumAt(g, "initial");
+      }
+    }
+    if (!r1 && !scenario_metrics.empty()) {
+      r1 = NumAt(*scenario_metrics.front(), "rmse_steady");
+      q1 = MaxOf(At(*scenario_metrics.front(), "torque_abs_max"));
+    }
+    if (r1 && q1) pn.series.push_back({"tuned gains", {*r1}, {*q1}, SeriesKind::kPoints, 0});
+    if (r0 && q0 && *r0 < 1e5 && *q0 < 1e5) pn.series.push_back({"initial gains", {*r0}, {*q0}, SeriesKind::kPoints, 1});
+    auto spread = [](const Panel& pp, bool x) {
+      double lo = INFINITY, hi = -INFINITY;
+      for (const auto& s : pp.series) {
+        for (double v : x ? s.x : s.y) {
+          lo = std::min(lo, v);
+          hi = std::max(hi, v);
+        }
+      }
+      return lo > 0 ? hi / lo : 1.0;
+    };
+    pn.log_x = spread(pn, true) > 20.0;
+    pn.log_y = spread(pn, false) > 20.0;
+    FigureSpec f{"pareto", "Pareto set", "", 1, 1, 900, 520, {pn}};
+    f.caption = "Feasible evaluations of the tuning that no other beats on steady RMSE, peak torque and peak "
+                "thrust at once, shown on the first two" +
+                std::string(pn.log_x || pn.log_y ? " (logarithmic axes)" : "") +
+                "; the tuned and initial gains for comparison.";
+    return Render(f);
+  }
+
+  std::optional<Figure> Render(const FigureSpec& f) {
+    Figure fig;
+    fig.id = f.id;
+    fig.title = f.title;
+    fig.caption = f.caption;
+    for (const auto& pn : f.panels) fig.series += static_cast<int>(pn.series.size());
+    fig.svg = RenderFigureSvg(f, gnuplot);
+    figures.push_back(fig);
+    return fig;
+  }
+
+  void AddFigure(Section& s, const FigureSpec& f) {
+    if (auto fig = Render(f)) s.AddFigure(*fig);
+  }
+
+  void Figures() {
+    if (run.traces.empty()) return;
+    Section s{"figures", "Time responses (as the paper's Figures 2-6)", {}};
+    TraceFigures(s);
+    if (s.blocks.empty()) return;
+    doc.sections.push_back(std::move(s));
+  }
+
+  void Notes() {
+    std::vector<std::string> all = run.notes;
+    all.insert(all.end(), notes.begin(), notes.end());
+    if (!certified_present) {
+      all.push_back("certificate.json is missing: the certificate section is left out (quadtune verify writes it)");
+    }
+    if (!tuned) all.push_back("tune.json is missing: the tuning section is left out (quadtune tune writes it)");
+    if (p && run.traces.size() == 1 && p->scenarios.size() > 1) {
+      all.push_back("the figures show the first scenario; trace_<name>.csv holds the others");
+    }
+    notes = all;
+    if (all.empty()) return;
+    Section s{"notes", "What this report leaves out", {}};
+    s.List(all);
+    doc.sections.push_back(std::move(s));
+  }
+
+  void Build() {
+    const std::string kind = Kind();
+    doc.title = "quadtune report: " + ProblemName();
+    doc.subtitle = kind + " run in " + run.dir + (certified_present && kind != "verify" ? " with a certificate" : "") +
+                   "; report by quadtune " QUADTUNE_VERSION;
+    BuildVerdict();
+    Reproduce();
+    Problem();
+    Results();
+    Gains();
+    GoalsSection();
+    Tuning();
+    Certificate();
+    Figures();
+    Notes();
+    json["schema_version"] = 1;
+    json["problem"] = ProblemName();
+    json["kind"] = kind;
+    json["version"] = QUADTUNE_VERSION;
+    json["inputs"] = run.inputs;
+    ordered_json secs = ordered_json::array(), tables = ordered_json::array(), figs = ordered_json::array();
+    for (const auto& s : doc.sections) {
+      secs.push_back({{"id", s.id}, {"title", s.title}});
+      for (const auto& b : s.blocks) {
+        if (b.kind == Block::Kind::kTable) {
+          tables.push_back({{"id", b.table.id}, {"section", s.id}, {"rows", b.table.rows.size()}});
+        }
+        if (b.kind == Block::Kind::kFigure) {
+          figs.push_back({{"id", b.figure.id}, {"section", s.id}, {"file", "figures/" + b.figure.id + ".svg"},
+                          {"title", b.figure.title}, {"series", b.figure.series}});
+        }
+      }
+    }
+    json["sections"] = secs;
+    json["tables"] = tables;
+    json["figures"] = figs;
+    json["traces"] = ordered_json::array();
+    for (const auto& t : run.traces) {
+      json["traces"].push_back({{"label", t.label}, {"scenario", t.scenario}, {"source", t.source}, {"rows", t.rows()}});
+    }
+    json["notes"] = notes;
+  }
+};
+
+}  // namespace
+
+BuiltReport BuildReport(const std::string& run_dir, const ReportContext& ctx) {
+  const std::string gnuplot = FindProgram(ctx.gnuplot);
+  if (gnuplot.empty()) {
+    throw InputError("report: gnuplot ('" + ctx.gnuplot +
+                     "') was not found on PATH; the report draws its figures with it. Install it "
+                     "(Debian: apt-get install gnuplot-nox) and run 'quadtune report " + run_dir +
+                     "' again. Nothing was written.");
+  }
+  const RunData run = LoadRun(run_dir, ctx.simulate_traces);
+  Builder b(run, ctx, gnuplot);
+  b.Build();
+  BuiltReport r;
+  r.html = RenderHtml(b.doc);
+  r.markdown = RenderMarkdown(b.doc, "figures");
+  r.json = b.json.dump(2) + "\n";
+  for (const auto& f : b.figures) r.figures.emplace_back(f.id + ".svg", f.svg);
+  r.verdict = MarkSymbol(b.doc.verdict.mark) + " " + b.doc.verdict.answer;
+  r.notes = b.notes;
+  return r;
+}
+
+ReportResult WriteRunReport(const std::string& run_dir, const ReportContext& ctx) {
+  const BuiltReport r = BuildReport(run_dir, ctx);
+  const fs::path fig_dir = fs::path(run_dir) / "figures";
+  std::optional<OutputDir> figures;
+  if (!r.figures.empty()) {
+    figures.emplace(fig_dir.string());
+    for (const auto& [name, svg] : r.figures) figures->Stage(name, svg + "\n");
+  }
+  OutputDir top(run_dir);
+  top.Stage("report.html", r.html);
+  top.Stage("report.md", r.markdown);
+  top.Stage("report.json", r.json);
+  if (figures) figures->Commit();
+  top.Commit();
+  // Figures of an earlier report that this one no longer draws would be stale.
+  std::set<std::string> current;
+  for (const auto& [name, svg] : r.figures) current.insert(name);
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(fig_dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (e.path().extension() == ".svg" && !current.count(name)) fs::remove(e.path(), ec);
+  }
+  ReportResult out;
+  out.files = {top.File("report.html"), top.File("report.md"), top.File("report.json")};
+  for (const auto& [name, svg] : r.figures) out.files.push_back((fig_dir / name).string());
+  out.verdict = r.verdict;
+  out.notes = r.notes;
+  return out;
+}
+
+}  // namespace quadtune::report

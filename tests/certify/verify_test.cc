@@ -1,0 +1,140 @@
+// End to end: bad input, the paper problem's verdict, the certified problem, determinism over
+// thread counts, check-certificate, and refutation catching a false declared bound.
+#include "certify/verify.h"
+
+#include <cmath>
+#include <numbers>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "common/errors.h"
+#include "problem/problem.h"
+
+namespace quadtune::certify {
+namespace {
+
+VerifyInput FromProblem(const std::string& file) {
+  const problem::Problem p = problem::LoadProblemFile(file);
+  VerifyInput in;
+  in.problem_name = p.name;
+  in.airframe = p.airframe;
+  in.gains = p.controller.dob_dsc;
+  in.simulation = p.simulation;
+  in.metrics = p.metrics;
+  in.scenarios = p.scenarios;
+  in.options = p.certify;
+  return in;
+}
+
+/// The certified problem with a shorter horizon (its 1e-7 s RK4 step makes every 0.01 s of
+/// flight 1e5 steps) and fewer set samples, to keep the test fast.
+VerifyInput ShortHover(double duration, int samples) {
+  VerifyInput in = FromProblem("problems/hover_450_certified.yaml");
+  in.simulation.duration = duration;
+  in.metrics.t_ss = duration / 2;
+  in.options.samples = samples;
+  return in;
+}
+
+TEST(Verify, SignFlipsZerosAndNaNInGainsAreBadInput) {
+  VerifyInput base = ShortHover(0.01, 10);
+  for (int which = 0; which < 3; ++which) {
+    VerifyInput in = base;
+    const double bad[3] = {-2.0, 0.0, std::nan("")};
+    in.gains.K2[1] = bad[which];
+    EXPECT_THROW((void)Verify(in), InputError) << which;
+    in = base;
+    in.gains.Gamma2[0] = bad[which];
+    EXPECT_THROW((void)Verify(in), InputError) << which;
+    in = base;
+    in.gains.eps2 = bad[which];
+    EXPECT_THROW((void)Verify(in), InputError) << which;
+  }
+}
+
+TEST(Verify, PaperProblemIsNotCertifiedBecauseOfTheTorqueDisturbance) {
+  VerifyInput in = FromProblem("problems/ha_park_2022.yaml");
+  in.simulation.duration = 5.0;  // the verdict does not depend on the horizon
+  in.metrics.t_ss = 2.0;
+  for (Mode mode : {Mode::kStrict, Mode::kPaper}) {
+    for (Evidence ev : {Evidence::kSetSampled, Evidence::kTrajectory}) {
+      in.options.mode = mode;
+      in.options.evidence = ev;
+      const Certificate c = Verify(in);
+      EXPECT_EQ(c.verdict, "not_certified");
+      // delta_tau = || (1/sqrt3) [8 pi/Jxx, pi/Jyy, 4 pi/Jzz] || from the formulas, ~186.
+      const double k = 1.0 / std::sqrt(3.0), pi = std::numbers::pi;
+      const double expected = k * Eigen::Vector3d(8 * pi / 0.082, pi / 0.0845, 4 * pi / 0.1377).norm();
+      EXPECT_NEAR(c.bounds.delta_tau.value, expected, 1e-12 * expected);
+      EXPECT_NEAR(c.bounds.delta_tau.value, 186.0, 0.5);
+      EXPECT_EQ(c.bounds.delta_tau.evidence, "formula");
+      EXPECT_EQ(c.bounds.delta_d.value, 0.0);  // constant d
+      ASSERT_NE(c.theorem.FirstFailure(), nullptr);
+      EXPECT_EQ(c.theorem.FirstFailure()->name, "zeta_positive_on_set");
+      EXPECT_NE(c.explanation.find("no mu_2 keeps the tilt below 90 degrees"), std::string::npos)
+          << c.explanation;
+      EXPECT_EQ(c.theorem.dominant_c1_term, "delta_tau^2/2");
+    }
+  }
+}
+
+TEST(Verify, HoverProblemIsCertifiedInStrictModeAndSimulationAgrees) {
+  const Certificate c = Verify(ShortHover(0.05, 1000));
+  EXPECT_EQ(c.verdict, "certified") << c.explanation;
+  EXPECT_TRUE(c.violations.empty());
+  EXPECT_TRUE(c.theorem.all_hold);
+  EXPECT_LT(c.theorem.mu_0, c.constants.mu_2);
+  EXPECT_LE(c.V_T0, c.constants.mu_2);
+  ASSERT_EQ(c.runs.size(), 1u);
+  EXPECT_EQ(c.runs[0].status, "ok");
+  EXPECT_LE(c.runs[0].max_V_T, std::max(c.runs[0].V_T0, c.constants.mu_2));
+  EXPECT_LT(c.runs[0].steady_error_max, c.theorem.position_bound);
+  EXPECT_EQ(c.suprema.beta_2.evidence, "set-sampled");
+  EXPECT_EQ(c.suprema.beta_2.found_by, "local_max");  // the local search improves on the samples
+  EXPECT_GT(c.suprema.beta_2.samples, 1000);
+}
+
+TEST(Verify, SameCertificateBytesForOneAndTwoThreads) {
+  VerifyInput in = ShortHover(0.02, 400);
+  in.threads = 1;
+  const std::string one = CertificateJson(Verify(in));
+  in.threads = 2;
+  const std::string two = CertificateJson(Verify(in));
+  EXPECT_EQ(one, two);
+}
+
+TEST(CheckCertificate, AcceptsAFreshCertificateAndRejectsATamperedConstant) {
+  const std::string text = CertificateJson(Verify(ShortHover(0.02, 400)));
+  const CheckResult ok = CheckCertificateJson(text);
+  EXPECT_TRUE(ok.consistent);
+  EXPECT_EQ(ok.verdict, "certified");
+  nlohmann::json j = nlohmann::json::parse(text);
+  j["constants"]["beta_2"]["value"] = j["constants"]["beta_2"]["value"].get<double>() * 1.5;
+  const CheckResult bad = CheckCertificateJson(j.dump());
+  EXPECT_FALSE(bad.consistent);
+  bool names_gamma2 = false;
+  for (const std::string& m : bad.mismatches) names_gamma2 |= m.find("conditions[7]") == 0;
+  EXPECT_TRUE(names_gamma2) << (bad.mismatches.empty() ? "" : bad.mismatches.front());
+  nlohmann::json missing = nlohmann::json::parse(text);
+  missing.erase("c0");
+  EXPECT_THROW((void)CheckCertificateJson(missing.dump()), InputError);
+  EXPECT_THROW((void)CheckCertificateJson("{not json"), InputError);
+}
+
+TEST(Verify, RefutationCatchesAFalseDeclaredBound) {
+  // A fast torque disturbance (delta_tau = 0.3 * 40 = 12 rad/s^3) declared as 0.002: the
+  // algebra certifies, the simulated V_T leaves the envelope (34), and the verdict is unknown.
+  VerifyInput in = ShortHover(0.05, 400);
+  in.scenarios[0].tau_d.axes[1].terms.push_back({0.3, 40.0, 0.0});
+  in.options.delta_tau = 0.002;
+  const Certificate c = Verify(in);
+  EXPECT_EQ(c.bounds.delta_tau.evidence, "declared");
+  EXPECT_NEAR(c.bounds.delta_tau.formula_value, std::hypot(0.002, 12.0), 1e-12);
+  EXPECT_TRUE(c.theorem.all_hold);
+  EXPECT_FALSE(c.violations.empty());
+  EXPECT_EQ(c.verdict, "unknown");
+}
+
+}  // namespace
+}  // namespace quadtune::certify

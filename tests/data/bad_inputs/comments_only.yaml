@@ -1,0 +1,2 @@
+# Bad-input case: only comments, no problem.
+# (an empty document)

@@ -1,0 +1,1 @@
+# Bad-input case (a gains file for --gains): only this comment

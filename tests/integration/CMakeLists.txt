@@ -1,0 +1,12 @@
+# End-to-end tests of the quadtune binary (QUADTUNE_BIN). quadtune_process.h is shared with
+# tests/problem (the bad-input corpus).
+quadtune_add_test(integration_cli_test SOURCES cli_test.cc
+  LIBS quadtune::problem nlohmann_json::nlohmann_json LABELS integration)
+target_compile_definitions(integration_cli_test PRIVATE
+  QUADTUNE_EXPECTED_VERSION="${PROJECT_VERSION}"
+  QUADTUNE_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(TARGET quadtune)
+  # QUADTUNE_BIN of cmake/QuadtuneTesting.cmake does not arrive (see quadtune_process.h).
+  add_dependencies(integration_cli_test quadtune)
+  target_compile_definitions(integration_cli_test PRIVATE QUADTUNE_TEST_BIN="$<TARGET_FILE:quadtune>")
+endif()
