@@ -131,6 +131,12 @@ std::string CleanCommandLine(const std::string& line) {
 
 Cell C(std::string text, Mark mark = Mark::kNone) { return {std::move(text), mark}; }
 
+std::string Capitalised(std::string s) {
+  if (!s.empty() && s[0] >= 'a' && s[0] <= 'z') s[0] = static_cast<char>(s[0] - 'a' + 'A');
+  if (!s.empty() && s.back() != '.') s += '.';
+  return s;
+}
+
 // ---------------------------------------------------------------------------------------------
 
 struct Builder {
@@ -415,8 +421,8 @@ struct Builder {
       f.push_back({{"Goals", mk, text},
                    mk == Mark::kGood ? ""
                    : hard_unmet > 0 ? "a hard goal is not met"
-                                    : std::to_string(unmet.size() + unknown) + " of " +
-                                          std::to_string(goals.size()) + " goals are not met"});
+                                    : "goals not met: " + std::to_string(unmet.size() + unknown) +
+                                          " of " + std::to_string(goals.size())});
     }
     // The answer.
     Verdict& v = doc.verdict;
@@ -884,7 +890,7 @@ struct Builder {
     const std::string v = StrAt(c, "verdict", "unknown");
     s.Paragraph("Verdict: " + std::string(v == "certified" ? "CERTIFIED" : v == "not_certified" ? "NOT CERTIFIED" : "UNKNOWN") +
                 " (mode " + StrAt(c, "mode") + ", evidence " + StrAt(c, "evidence") + "). " +
-                StrAt(c, "explanation"));
+                Capitalised(StrAt(c, "explanation")));
     if (!CertificateGainsMatch()) {
       s.Paragraph("Caution: the gains of certificate.json differ from the gains of problem.yaml; "
                   "this certificate is about other gains.");
@@ -1004,7 +1010,7 @@ struct Builder {
         t.rows.push_back({C(label), C("violated", Mark::kBad), C("no finite bound (a jump in the signal)")});
       } else if (ev == "formula") {
         t.rows.push_back({C(label), C("checked", Mark::kGood),
-                          C("exact bound " + Fmt(*v) + " " + unit + " from the scenario formulas")});
+                          C("exact bound " + Fmt(*v) + (unit.empty() ? "" : " " + unit) + " from the scenario formulas")});
       } else if (ev == "declared") {
         t.rows.push_back({C(label), C("assumed", Mark::kWarn),
                           C("declared " + Fmt(*v) + " " + unit + " in the certify section; the formulas give " +

@@ -6,7 +6,7 @@ target_compile_definitions(integration_cli_test PRIVATE
   QUADTUNE_EXPECTED_VERSION="${PROJECT_VERSION}"
   QUADTUNE_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(TARGET quadtune)
-  # QUADTUNE_BIN of cmake/QuadtuneTesting.cmake does not arrive (see quadtune_process.h).
+  # In case QUADTUNE_BIN is not in the environment (see quadtune_process.h).
   add_dependencies(integration_cli_test quadtune)
   target_compile_definitions(integration_cli_test PRIVATE QUADTUNE_TEST_BIN="$<TARGET_FILE:quadtune>")
 endif()

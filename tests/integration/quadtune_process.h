@@ -35,12 +35,9 @@ inline fs::path SourceDir() {
 }
 
 /// Path of the quadtune binary: QUADTUNE_BIN, else the build's own binary (QUADTUNE_TEST_BIN,
-/// set by tests/*/CMakeLists.txt), else empty.
-///
-/// The fallback is needed because cmake/QuadtuneTesting.cmake passes its two ENVIRONMENT entries
-/// to gtest_discover_tests as a list, which set_tests_properties receives as
-/// `ENVIRONMENT [==[QUADTUNE_SOURCE_DIR=...]==] [==[QUADTUNE_BIN=...]==]`: only the first entry
-/// becomes the property's value, so QUADTUNE_BIN never reaches the tests.
+/// set by tests/*/CMakeLists.txt), else empty. The fallback lets a test binary run by hand (or
+/// by a ctest whose ENVIRONMENT did not arrive: gtest_discover_tests once flattened a list of
+/// two entries so that QUADTUNE_BIN was lost) still test the binary it was built with.
 inline std::string QuadtuneBinary() {
   if (const char* env = std::getenv("QUADTUNE_BIN"); env != nullptr && *env != '\0') return env;
 #ifdef QUADTUNE_TEST_BIN

@@ -15,9 +15,8 @@ file(GLOB _quadtune_bad_inputs CONFIGURE_DEPENDS
 set_source_files_properties(bad_input_corpus_test.cc PROPERTIES OBJECT_DEPENDS
   "${PROJECT_SOURCE_DIR}/tests/data/bad_inputs/expected.txt;${_quadtune_bad_inputs}")
 if(TARGET quadtune)
-  # The end-to-end half runs the binary: build it first, and tell the test where it is (the
-  # QUADTUNE_BIN environment of cmake/QuadtuneTesting.cmake does not arrive; see
-  # tests/integration/quadtune_process.h).
+  # The end-to-end half runs the binary: build it first, and tell the test where it is in case
+  # QUADTUNE_BIN is not in the environment (see tests/integration/quadtune_process.h).
   add_dependencies(problem_bad_input_corpus_test quadtune)
   target_compile_definitions(problem_bad_input_corpus_test PRIVATE
     QUADTUNE_TEST_BIN="$<TARGET_FILE:quadtune>")

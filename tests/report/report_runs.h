@@ -49,8 +49,18 @@ inline void ReplaceAll(std::string* s, const std::string& from, const std::strin
   }
 }
 
-/// The machine-dependent parts out: the run directory's path and the version.
+/// The machine-dependent parts out: the run directory's path and the version. The
+/// certificate's prose explanation (verify's wording, not the report's) is cut after the
+/// verdict, so that rewording it does not break these golden files.
 inline std::string Normalise(std::string text, const fs::path& run_dir) {
+  for (std::size_t p = text.find("\nVerdict: "); p != std::string::npos;
+       p = text.find("\nVerdict: ", p + 1)) {
+    const std::size_t cut = text.find("). ", p);
+    const std::size_t eol = text.find('\n', p + 1);
+    if (cut != std::string::npos && eol != std::string::npos && cut < eol) {
+      text.replace(cut + 2, eol - cut - 2, " [explanation]");
+    }
+  }
   ReplaceAll(&text, run_dir.string(), "RUN_DIR");
   ReplaceAll(&text, SourceDir().string() + "/", "");
 #ifdef QUADTUNE_EXPECTED_VERSION
