@@ -35,7 +35,9 @@ controller:
   gains:
     # Outer loop, backstepping per axis x, y, z. The steady error is set by the tanh boundary
     # layer: inside it the z2 loop has gain l2 + eta/delta_p = 50 1/s, and a constant d leaves
-    # |d_j| / (1 + l1 (l2 + eta/delta_p)) = [16, 8, 13] mm. That gain must stay below the
+    # about |d_j| / (1 + l1 (l2 + eta/delta_p)) = [16, 8, 13] mm (exactly the root e of
+    # (1 + l1 l2) e + eta tanh(l1 e/delta_p) = d_j: [19.2, 8.5, 14.4] mm, which is what the steady
+    # RMSE per axis shows). That gain must stay below the
     # command filter's omega_n: linearised there, the position error sees the filter as its
     # actuator, v = -Kd e' - Kp e with Kd = l1 + l2 + eta/delta_p = 53.2, Kp = 1 + l1 (l2 +
     # eta/delta_p) = 151.6, and (Routh, zeta = 1) the loop is stable iff
