@@ -1,5 +1,6 @@
 // HTML and Markdown renderers of the report document.
 #include <cctype>
+#include <cstdlib>
 #include <sstream>
 
 #include "report/document.h"
@@ -108,6 +109,17 @@ nav ol { columns: 2; margin: 4px 0 0; padding-left: 1.4em; font-size: 0.92em; }
 }
 )CSS";
 
+/// A number, optionally signed, with at most a short unit after it ("4.34 kg", "-19%").
+bool IsNumber(const std::string& s) {
+  if (s.empty()) return false;
+  const char* b = s.c_str();
+  char* e = nullptr;
+  (void)std::strtod(b, &e);
+  if (e == b) return false;
+  const std::string rest = s.substr(static_cast<std::size_t>(e - b));
+  return rest.size() <= 8 && rest.find_first_of(",(") == std::string::npos;
+}
+
 void HtmlTable(std::ostringstream& o, const Table& t) {
   o << "<table id=\"" << Escape(t.id) << "\" class=\"data\">\n";
   if (!t.caption.empty()) o << "<caption>" << Escape(t.caption) << "</caption>\n";
@@ -118,10 +130,7 @@ void HtmlTable(std::ostringstream& o, const Table& t) {
     o << "<tr>";
     for (std::size_t i = 0; i < row.size(); ++i) {
       const Cell& c = row[i];
-      const bool numeric = !c.text.empty() && i > 0 && c.mark == Mark::kNone &&
-                           (std::isdigit(static_cast<unsigned char>(c.text[0])) ||
-                            (c.text[0] == '-' && c.text.size() > 1 &&
-                             std::isdigit(static_cast<unsigned char>(c.text[1]))));
+      const bool numeric = i > 0 && c.mark == Mark::kNone && IsNumber(c.text);
       o << "<td" << (numeric ? " class=\"num\"" : "") << ">";
       if (c.mark != Mark::kNone) {
         o << "<span class=\"mark " << MarkClass(c.mark) << "\">" << Escape(MarkLabel(c.mark))

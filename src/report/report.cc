@@ -436,7 +436,8 @@ struct Builder {
                            CertificateGainsMatch();
     if (!bad.empty()) {
       v.mark = Mark::kBad;
-      v.answer = "No: " + Join(bad, "; ") + (warn.empty() ? "" : "; also " + Join(warn, "; ")) + ".";
+      v.answer = "No: " + Join(bad, "; ") + (warn.empty() ? "" : "; also " + Join(warn, "; ")) +
+                 (certified_present ? "" : "; and no Theorem 1 certificate") + ".";
     } else if (!warn.empty()) {
       v.mark = Mark::kWarn;
       v.answer = "Not yet: " + Join(warn, "; ") + (certified ? "" : "; and no certificate") + ".";
@@ -1475,7 +1476,7 @@ BuiltReport BuildReport(const std::string& run_dir, const ReportContext& ctx) {
     throw InputError("report: gnuplot ('" + ctx.gnuplot +
                      "') was not found on PATH; the report draws its figures with it. Install it "
                      "(Debian: apt-get install gnuplot-nox) and run 'quadtune report " + run_dir +
-                     "' again. Nothing was written.");
+                     "' again. No report was written.");
   }
   const RunData run = LoadRun(run_dir, ctx.simulate_traces);
   Builder b(run, ctx, gnuplot);

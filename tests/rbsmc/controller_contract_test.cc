@@ -6,13 +6,13 @@
 //     the initial filter state the controller chooses;
 //   - outputs are finite on random states with |phi|, |theta| < 1.2 rad;
 //   - Evaluate is deterministic.
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdint>
 #include <memory>
 #include <numbers>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "common/random.h"
 #include "control/dob_dsc_controller.h"

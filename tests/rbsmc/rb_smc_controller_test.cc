@@ -3,15 +3,15 @@
 // leaves with and without the switching term, and the paper scenario with the starting gains.
 #include "control/rb_smc_controller.h"
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <numbers>
 #include <string>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
 
 #include "common/random.h"
 #include "cost/run.h"
@@ -76,20 +76,21 @@ TEST(RbSmcGainsTest, StartingGainsAreValidAndTheOptionsThePapers) {
 
 TEST(RbSmcGainsTest, ValidateNamesEachBadEntry) {
   RbSmcGains g;
-  g.l1[0] = 0.0;                                         // must be > 0
-  g.eta[1] = -0.1;                                       // may be 0, not negative
-  g.c[2] = std::numeric_limits<double>::quiet_NaN();     // must be finite
-  g.eps[0] = 0.0;                                        // allowed
+  g.l1[0] = 0.0;                                      // must be > 0
+  g.eta[1] = -0.1;                                    // may be 0, not negative
+  g.c[2] = std::numeric_limits<double>::quiet_NaN();  // must be finite
+  g.eps[0] = 0.0;                                     // allowed
   g.delta_a = -1.0;
   g.omega_n = std::numeric_limits<double>::infinity();
   const auto errors = g.Validate("controller.gains.");
   std::vector<std::string> keys;
   for (const auto& e : errors) keys.push_back(e.key_path);
-  EXPECT_THAT(keys, ::testing::UnorderedElementsAre("controller.gains.l1[0]",
-                                                    "controller.gains.eta[1]",
-                                                    "controller.gains.c[2]",
-                                                    "controller.gains.delta_a",
-                                                    "controller.gains.omega_n"));
+  EXPECT_THAT(keys,
+              ::testing::UnorderedElementsAre("controller.gains.l1[0]",
+                                              "controller.gains.eta[1]",
+                                              "controller.gains.c[2]",
+                                              "controller.gains.delta_a",
+                                              "controller.gains.omega_n"));
 }
 
 TEST(RbSmcOptionsTest, SpellingsRoundTripAndUnknownOnesAreRejected) {
@@ -211,14 +212,12 @@ TEST(RbSmcControllerTest, InversionsAgreeWhereTheyShouldAndFollowTheirFormulas) 
   const double cp = std::cos(r.psi), sp = std::sin(r.psi), w = v[2] + a.g;
   const double tol = kIdentityTol;
   EXPECT_NEAR(oc.F, a.m * w / (std::cos(y.q[0]) * std::cos(y.q[1])), tol * std::abs(oc.F));
-  EXPECT_NEAR(oe.F, a.m * std::sqrt(v[0] * v[0] + v[1] * v[1] + w * w),
-              tol * std::abs(oe.F));
+  EXPECT_NEAR(oe.F, a.m * std::sqrt(v[0] * v[0] + v[1] * v[1] + w * w), tol * std::abs(oe.F));
   const double ux = a.m * v[0] / oc.F, uy = a.m * v[1] / oc.F;
   const double phi_c = std::asin(std::clamp(ux * sp - uy * cp, -1.0, 1.0));
   EXPECT_NEAR(oc.q_cmd[0], phi_c, tol);
-  EXPECT_NEAR(oc.q_cmd[1],
-              std::asin(std::clamp((ux * cp + uy * sp) / std::cos(phi_c), -1.0, 1.0)),
-              tol);
+  EXPECT_NEAR(
+      oc.q_cmd[1], std::asin(std::clamp((ux * cp + uy * sp) / std::cos(phi_c), -1.0, 1.0)), tol);
   EXPECT_NEAR(oe.q_cmd[0], std::asin(a.m * (v[0] * sp - v[1] * cp) / oe.F), tol);
   EXPECT_NEAR(oe.q_cmd[1], std::atan2(v[0] * cp + v[1] * sp, w), tol);
   // The exact inversion reproduces the commanded acceleration when the attitude is its own:
@@ -233,6 +232,16 @@ TEST(RbSmcControllerTest, InversionsAgreeWhereTheyShouldAndFollowTheirFormulas) 
 // plant's p'', q'' from model::PlantAccelerations with the controller's command, the filter's z'
 // from Evaluate, the reference's analytic derivatives), so `.d` of any term is its exact rate.
 
+/// The paper's position reference with a yaw that moves (psi_r', psi_r'' != 0), so that the
+/// identities also check the yaw channel's feedforward.
+const scenario::Reference& YawingReference() {
+  static const scenario::Reference ref(
+      scenario::Reference::HaPark2022().position(),
+      scenario::SinusoidSignal{.offset = 0.3, .terms = {{0.8, 1.3, 0.2}}},
+      "sinusoids");
+  return ref;
+}
+
 struct FlowPoint {
   model::RigidState y;
   V3 p_ddot, q_ddot;
@@ -242,11 +251,15 @@ struct FlowPoint {
   ControlOutput u;
 };
 
-FlowPoint MakeFlowPoint(const RbSmcController& c, const model::RigidState& y, double t,
-                        const ControllerState& z, const V3& d, const V3& tau_d) {
+FlowPoint MakeFlowPoint(const RbSmcController& c,
+                        const model::RigidState& y,
+                        double t,
+                        const ControllerState& z,
+                        const V3& d,
+                        const V3& tau_d) {
   FlowPoint f;
   f.y = y;
-  f.r = scenario::Reference::HaPark2022().Sample(t);
+  f.r = YawingReference().Sample(t);
   f.z = z;
   f.d = d;
   f.tau_d = tau_d;
@@ -289,33 +302,40 @@ model::RigidState RandomState(std::uint64_t* n) {
 TEST(RbSmcIdentitiesTest, InnerLoopSlidingVariableObeysTheDesignedDynamics) {
   // rbsmc.md: tau = J (q_d'' + c e' + eps sw(s) + k s) - C(q') gives
   //   s' = -eps sw(s) - k s - tau_d
-  // exactly, with the filter supplying q_d' and q_d'' (the option under which they are the true
-  // rates of q_d). Random states, filter off its input, random tau_d and d.
-  // Tolerance: kIdentityTol relative to the largest term (|J^-1 tau| reaches ~1e3 rad/s^2 here).
+  // exactly where q_d' and q_d'' are the true rates of q_d: all three angles with the filter,
+  // psi only with attitude_derivatives = zero (phi_d, theta_d move but are given zero rates; psi_r
+  // keeps its analytic ones). Random states, filter off its input, random tau_d and d, a moving
+  // yaw reference. Tolerance: kIdentityTol relative to the largest term (|q''| reaches ~1e3
+  // rad/s^2 here).
   const model::Airframe a = quadtune::testing::PaperAirframe();
   std::uint64_t n = 0;
   for (auto sw : {RbSmcSwitching::kTanh, RbSmcSwitching::kSgn}) {
     for (auto inv : {RbSmcThrustInversion::kAttitudeCoupled, RbSmcThrustInversion::kExact}) {
-      const RbSmcController c(WithOptions(sw, inv, RbSmcAttitudeDerivatives::kFilter), a);
-      const RbSmcGains& g = c.gains();
-      for (int trial = 0; trial < 200; ++trial) {
-        const double t = Uniform(n++, 0.0, 60.0);
-        const model::RigidState y = RandomState(&n);
-        ControllerState z = c.InitialState(t, y, scenario::Reference::HaPark2022().Sample(t));
-        for (int i = 0; i < 4; ++i) z[i] += Uniform(n++, -0.4, 0.4);
-        const V3 tau_d(Uniform(n, -8, 8), Uniform(n + 1, -8, 8), Uniform(n + 2, -8, 8));
-        const V3 d(Uniform(n + 3, -3, 3), Uniform(n + 4, -3, 3), Uniform(n + 5, -3, 3));
-        n += 6;
-        const FlowPoint f = MakeFlowPoint(c, y, t, z, d, tau_d);
-        const RbSmcTerms<Dual> o = DualTerms(c, f);
-        const V3 s = Values(o.s), s_dot = Derivs(o.s), sw_s = Values(o.sw_a);
-        const V3 expected =
-            -g.eps.cwiseProduct(sw_s) - g.k.cwiseProduct(s) - tau_d;
-        const double scale = 1.0 + f.q_ddot.cwiseAbs().maxCoeff() + expected.cwiseAbs().maxCoeff();
-        ASSERT_TRUE(MatricesNear(s_dot, expected, kIdentityTol * scale))
-            << ToString(sw) << ", " << ToString(inv) << ", trial " << trial;
-        // The double and dual evaluations are the same law.
-        ASSERT_TRUE(MatricesNear(Values(o.tau), f.u.tau, 0.0));
+      for (auto der : {RbSmcAttitudeDerivatives::kFilter, RbSmcAttitudeDerivatives::kZero}) {
+        const RbSmcController c(WithOptions(sw, inv, der), a);
+        const RbSmcGains& g = c.gains();
+        const int first = der == RbSmcAttitudeDerivatives::kFilter ? 0 : 2;
+        for (int trial = 0; trial < 200; ++trial) {
+          const double t = Uniform(n++, 0.0, 60.0);
+          const model::RigidState y = RandomState(&n);
+          ControllerState z = c.InitialState(t, y, YawingReference().Sample(t));
+          for (int i = 0; i < 4; ++i) z[i] += Uniform(n++, -0.4, 0.4);
+          const V3 tau_d(Uniform(n, -8, 8), Uniform(n + 1, -8, 8), Uniform(n + 2, -8, 8));
+          const V3 d(Uniform(n + 3, -3, 3), Uniform(n + 4, -3, 3), Uniform(n + 5, -3, 3));
+          n += 6;
+          const FlowPoint f = MakeFlowPoint(c, y, t, z, d, tau_d);
+          const RbSmcTerms<Dual> o = DualTerms(c, f);
+          const V3 s = Values(o.s), s_dot = Derivs(o.s), sw_s = Values(o.sw_a);
+          const V3 expected = -g.eps.cwiseProduct(sw_s) - g.k.cwiseProduct(s) - tau_d;
+          const double scale =
+              1.0 + f.q_ddot.cwiseAbs().maxCoeff() + expected.cwiseAbs().maxCoeff();
+          ASSERT_TRUE(
+              MatricesNear(s_dot.tail(3 - first), expected.tail(3 - first), kIdentityTol * scale))
+              << ToString(sw) << ", " << ToString(inv) << ", " << ToString(der) << ", trial "
+              << trial;
+          // The double and dual evaluations are the same law.
+          ASSERT_TRUE(MatricesNear(Values(o.tau), f.u.tau, 0.0));
+        }
       }
     }
   }
@@ -345,10 +365,10 @@ TEST(RbSmcIdentitiesTest, OuterLoopErrorsObeyTheBacksteppingDynamics) {
         if (at_q_d && inv == RbSmcThrustInversion::kExact) {
           // q_cmd of the exact inversion does not depend on q: one pass puts q on it.
           const RbSmcTerms<double> o0 =
-              c.Terms(y, scenario::Reference::HaPark2022().Sample(t), ControllerState::Zero(4));
-          y.q = V3(o0.q_cmd[0], o0.q_cmd[1], scenario::Reference::HaPark2022().Sample(t).psi);
+              c.Terms(y, YawingReference().Sample(t), ControllerState::Zero(4));
+          y.q = V3(o0.q_cmd[0], o0.q_cmd[1], YawingReference().Sample(t).psi);
         }
-        const ControllerState z = c.InitialState(t, y, scenario::Reference::HaPark2022().Sample(t));
+        const ControllerState z = c.InitialState(t, y, YawingReference().Sample(t));
         const FlowPoint f = MakeFlowPoint(c, y, t, z, d, V3::Zero());
         const RbSmcTerms<Dual> o = DualTerms(c, f);
         const V3 z1 = Values(o.z1), z2 = Values(o.z2), sw2 = Values(o.sw_p);
@@ -396,7 +416,10 @@ class LastSample final : public sim::SampleObserver {
 constexpr double kSettleTime = 40.0;  // s
 
 /// Error p - p_r at the end of a hover against constant d, starting at rest on the setpoint.
-V3 SteadyError(const RbSmcGains& g, const V3& d, double yaw, sim::SimulationResult* result,
+V3 SteadyError(const RbSmcGains& g,
+               const V3& d,
+               double yaw,
+               sim::SimulationResult* result,
                double step = 1e-3) {
   const model::Airframe a = quadtune::testing::PaperAirframe();
   const RbSmcController c(g, a);
@@ -439,8 +462,9 @@ TEST(RbSmcSteadyErrorTest, PureBacksteppingLeavesDOverOnePlusL1L2PerAxis) {
   for (const V3& d : {V3(0.5, -0.3, 0.4), V3(3.0, -2.0, 1.0)}) {
     for (auto inv : {RbSmcThrustInversion::kAttitudeCoupled, RbSmcThrustInversion::kExact}) {
       for (auto der : {RbSmcAttitudeDerivatives::kFilter, RbSmcAttitudeDerivatives::kZero}) {
-        g.options = {
-            .switching = RbSmcSwitching::kTanh, .thrust_inversion = inv, .attitude_derivatives = der};
+        g.options = {.switching = RbSmcSwitching::kTanh,
+                     .thrust_inversion = inv,
+                     .attitude_derivatives = der};
         sim::SimulationResult result;
         const V3 e = SteadyError(g, d, std::numbers::pi / 4, &result);
         ASSERT_TRUE(result.ok()) << result.message;

@@ -1,12 +1,12 @@
 // RB-SMC in problem files: problems/ha_park_2022_rbsmc.yaml is the paper problem with only the
 // controller changed; the rb_smc controller block (gains and options) round-trips through
 // SaveProblemString / SaveGainsString; bad rb_smc input is reported with file, line and key.
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <filesystem>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "common/errors.h"
 #include "control/rb_smc_controller.h"
@@ -104,7 +104,9 @@ int LineOf(const std::string& text, const std::string& needle) {
 
 /// Loads `text` and expects an InputError with an error at `key_path` whose message contains
 /// each of `parts`, at line `line` (0: any) of "bad.yaml"; and that its what() says all of it.
-void ExpectError(const std::string& text, const std::string& key_path, int line,
+void ExpectError(const std::string& text,
+                 const std::string& key_path,
+                 int line,
                  const std::vector<std::string>& parts) {
   try {
     (void)LoadProblemString(text, "bad.yaml");
@@ -132,19 +134,25 @@ void ExpectError(const std::string& text, const std::string& key_path, int line,
 TEST(RbSmcProblemFileTest, UnknownOptionValuesNameTheKeyTheLineAndTheChoices) {
   {
     const std::string text = Edited("switching: tanh", "switching: sign");
-    ExpectError(text, "controller.options.switching", LineOf(text, "switching: sign"),
+    ExpectError(text,
+                "controller.options.switching",
+                LineOf(text, "switching: sign"),
                 {"unknown value 'sign'", "tanh, sgn"});
   }
   {
-    const std::string text = Edited("thrust_inversion: attitude_coupled",
-                                    "thrust_inversion: coupled");
-    ExpectError(text, "controller.options.thrust_inversion", LineOf(text, "thrust_inversion: c"),
+    const std::string text =
+        Edited("thrust_inversion: attitude_coupled", "thrust_inversion: coupled");
+    ExpectError(text,
+                "controller.options.thrust_inversion",
+                LineOf(text, "thrust_inversion: c"),
                 {"unknown value 'coupled'", "attitude_coupled, exact"});
   }
   {
     const std::string text = Edited("attitude_derivatives: filter", "attitude_derivatives: [0]");
-    ExpectError(text, "controller.options.attitude_derivatives",
-                LineOf(text, "attitude_derivatives: [0]"), {"expected a string"});
+    ExpectError(text,
+                "controller.options.attitude_derivatives",
+                LineOf(text, "attitude_derivatives: [0]"),
+                {"expected a string"});
   }
 }
 
@@ -165,21 +173,25 @@ TEST(RbSmcProblemFileTest, RbSmcBlocksAreReadStrictly) {
   // Unknown and missing gain.
   {
     const std::string text = Edited("    zeta: 1 ", "    zetta: 1 ");
-    ExpectError(text, "controller.gains.zetta", LineOf(text, "zetta"),
+    ExpectError(text,
+                "controller.gains.zetta",
+                LineOf(text, "zetta"),
                 {"unknown key", "did you mean 'zeta'?"});
     ExpectError(text, "controller.gains.zeta", 0, {"missing required key"});
   }
   // Out-of-range gain: Validate()'s message, located at the gain's line.
   {
     const std::string text = Edited("l1: [3, 3, 3]", "l1: [3, -1, 3]");
-    ExpectError(text, "controller.gains.l1[1]", LineOf(text, "l1: [3, -1, 3]"),
+    ExpectError(text,
+                "controller.gains.l1[1]",
+                LineOf(text, "l1: [3, -1, 3]"),
                 {"expected a finite gain > 0"});
   }
   // Wrong length.
   {
     const std::string text = Edited("eps: [8, 8, 8]", "eps: [8, 8]");
-    ExpectError(text, "controller.gains.eps", LineOf(text, "eps: [8, 8]"),
-                {"expected 3 numbers, got 2"});
+    ExpectError(
+        text, "controller.gains.eps", LineOf(text, "eps: [8, 8]"), {"expected 3 numbers, got 2"});
   }
   // DOB-DSC gains under rb_smc.
   {
@@ -189,7 +201,9 @@ TEST(RbSmcProblemFileTest, RbSmcBlocksAreReadStrictly) {
   // An unknown type lists both controllers.
   {
     const std::string text = Edited("type: rb_smc ", "type: rbsmc ");
-    ExpectError(text, "controller.type", LineOf(text, "type: rbsmc"),
+    ExpectError(text,
+                "controller.type",
+                LineOf(text, "type: rbsmc"),
                 {"unknown controller 'rbsmc'", "dob_dsc, rb_smc"});
   }
   // `options` belongs to rb_smc only.
@@ -198,8 +212,7 @@ TEST(RbSmcProblemFileTest, RbSmcBlocksAreReadStrictly) {
     const std::size_t at = text.find("simulation:\n");
     ASSERT_NE(at, std::string::npos);
     text.insert(at, "  options: {switching: tanh}\n");
-    ExpectError(text, "controller.options", LineOf(text, "  options: {switching"),
-                {"unknown key"});
+    ExpectError(text, "controller.options", LineOf(text, "  options: {switching"), {"unknown key"});
   }
 }
 
