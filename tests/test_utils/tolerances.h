@@ -41,9 +41,10 @@ inline constexpr double kHeldNoiseTol = 1e-15;
 /// seed, so the test is deterministic anyway).
 inline constexpr double kStatSigmas = 5.0;
 
-/// Two accurate integrators of the same smooth closed loop (RK4 at 1 ms, error ~ (w h)^4 with
-/// w h <= 0.1 on the fastest mode kept by the filters, so <= 1e-4 * 1e-1; Dormand-Prince at
-/// rtol 1e-8) must give the same steady-state RMSE to 1e-4 relative (the brief's requirement).
+/// Two accurate integrators of the same smooth closed loop: RK4 at 1 ms errs by ~(w h)^4 / 120
+/// ~ 1e-6 relative on its fastest mode (the 100 rad/s filters, w h = 0.1), Dormand-Prince at
+/// rtol 1e-8 by less; 1e-4 (the brief's requirement) is far above both and far below any change
+/// of the law or the plant.
 inline constexpr double kIntegratorAgreementRel = 1e-4;
 
 /// Sampled loop at 1 kHz against the continuous loop: the zero-order hold delays the command by
