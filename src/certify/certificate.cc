@@ -43,6 +43,9 @@ ordered_json BoundJson(const BoundValue& b) {
   j["evidence"] = b.evidence;
   j["formula_value"] = Num(b.formula_value);
   j["scenario"] = b.scenario;
+  j["sampled_value"] = Num(b.sampled_value);
+  j["sampled_scenario"] = b.sampled_scenario;
+  j["sampled_note"] = "largest value at sampled times of the scenarios: a lower bound";
   return j;
 }
 

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
+#include <utility>
 
 namespace quadtune::certify {
 
@@ -139,6 +141,24 @@ Certificate Verify(const VerifyInput& in) {
   c.problem = in.problem_name;
   c.version = QUADTUNE_CERTIFY_VERSION;
   c.bounds = ComputeClassBounds(in.airframe, in.scenarios, in.options, in.simulation);
+  // A declared bound must not be below what the problem's own scenarios reach (Assumption 1
+  // for delta_d, delta_tau; Assumption 2 for mu_1): a false premise is refuted, not believed.
+  const std::pair<const char*, const BoundValue*> declared[] = {
+      {"delta_d", &c.bounds.delta_d}, {"delta_tau", &c.bounds.delta_tau},
+      {"mu_1", &c.bounds.mu_1}};
+  for (const auto& [name, b] : declared) {
+    if (b->evidence != "declared" ||
+        !(b->value < b->sampled_value * (1.0 - kDeclaredBoundRelTol))) {
+      continue;
+    }
+    std::string where = "scenario " + b->sampled_scenario;
+    if (std::string(name) != "mu_1") where += Fmt(" at t = %.6g s", b->sampled_time);
+    c.violations.push_back(
+        "declared " + std::string(name) + Fmt(" = %.6g is below ", b->value) +
+        Fmt("%.6g, reached by ", b->sampled_value) + where +
+        " (a lower bound of the supremum): the certificate's premise is false for the "
+        "problem's own scenarios");
+  }
   c.V_T0 = -1.0;
   for (const auto& s : in.scenarios) {
     const double v = InitialVT(in.gains, in.airframe, s);
@@ -324,8 +344,9 @@ Certificate Verify(const VerifyInput& in) {
             c.constants.mu_2, c.constants.eps, c.theorem.c0, c.theorem.c1) +
         Fmt("mu_0 = %.6g, position bound %.6g m", c.theorem.mu_0, c.theorem.position_bound);
     if (!c.violations.empty()) {
-      c.explanation += "; BUT simulation refutes it (see refutation.violations): a bug in the "
-                       "certificate or the simulation";
+      c.explanation += "; BUT it is refuted (see refutation.violations): a declared bound "
+                       "below what the scenarios reach, or a bug in the certificate or the "
+                       "simulation";
     }
   }
   return c;

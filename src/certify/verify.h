@@ -36,6 +36,12 @@ inline constexpr double kMu2RelMargin = 1e-6;
 /// to ~1e-10 relative on these smooth runs; 1e-6 relative flags any real excursion.
 inline constexpr double kRefutationRelTol = 1e-6;
 
+/// A declared bound (certify.declared) below the sampled lower bound of the problem's own
+/// scenarios by more than this (relative) is a false premise: the samples are computed to
+/// ~1e-15 relative, so 1e-12 only absorbs rounding; a bound rounded down when copied from a
+/// printout is caught, as it should be.
+inline constexpr double kDeclaredBoundRelTol = 1e-12;
+
 /// Throws InputError for bad input (gains with zeros, sign flips or NaN; bad options; no
 /// scenarios). Numerical trouble in a run is reported in the certificate, never thrown.
 [[nodiscard]] Certificate Verify(const VerifyInput& input);

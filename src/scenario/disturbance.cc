@@ -25,6 +25,29 @@ Eigen::Vector3d Disturbance::Value(double t) const {
   return d;
 }
 
+Eigen::Vector3d Disturbance::Derivative(double t) const {
+  Eigen::Vector3d d;
+  for (int i = 0; i < 3; ++i) {
+    double v = 0.0;
+    for (const auto& term : axes[i].terms) {
+      v += term.amplitude * term.omega * std::cos(term.omega * t + term.phase);
+    }
+    d[i] = v;
+  }
+  for (const auto& step : steps) {
+    if (step.rise_time > 0.0 && t >= step.time && t < step.time + step.rise_time) {
+      d += step.value / step.rise_time;
+    }
+  }
+  return d;
+}
+
+bool Disturbance::HasJump() const {
+  return std::any_of(steps.begin(), steps.end(), [](const StepTerm& s) {
+    return s.rise_time == 0.0 && !s.value.isZero();
+  });
+}
+
 Eigen::Vector3d Disturbance::DerivativeBoundPerAxis() const {
   Eigen::Vector3d bound;
   for (int i = 0; i < 3; ++i) bound[i] = axes[i].DerivativeBound(1);

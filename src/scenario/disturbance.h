@@ -27,6 +27,12 @@ struct Disturbance {
   std::vector<StepTerm> steps;
 
   [[nodiscard]] Eigen::Vector3d Value(double t) const;
+  /// d'(t): sum A w cos(w t + phase) per axis plus the slope value / rise_time of each ramp
+  /// inside its rise window. A jump (rise_time == 0) has no derivative; it is left out here and
+  /// HasJump() says so.
+  [[nodiscard]] Eigen::Vector3d Derivative(double t) const;
+  /// Whether a step with a non-zero value has rise_time == 0 (sup ||d'|| is then infinite).
+  [[nodiscard]] bool HasJump() const;
   /// Per-axis bound on |d_i'|: sum |A| w + sum |step_i| / rise_time (infinite for a jump).
   [[nodiscard]] Eigen::Vector3d DerivativeBoundPerAxis() const;
   /// delta >= sup ||d'||: the norm of the per-axis bounds (Assumption 1).

@@ -11,7 +11,8 @@
 //     conditions checked before it (conditions after it may fail as consequences: c0 <= 0
 //     makes mu_0 infinite; unbounded suprema break the Gamma rows);
 //   - sign flips of every gain (bad input: the loader and Verify reject them);
-//   - declared disturbance bounds (certify.declared.delta_d / delta_tau) below the true suprema;
+//   - declared bounds (certify.declared.delta_d / delta_tau / mu_1) below the true suprema,
+//     and a true but tighter one (accepted);
 //   - tampered constants of a certificate.json (CheckCertificateJson reports a mismatch).
 #include <cmath>
 #include <fstream>
@@ -277,46 +278,99 @@ VerifyInput WithCertifyOption(const std::string& line, const std::string& extra_
   return InputFrom(t);
 }
 
-TEST(CertifierMutation, LargeHiddenForceRateDeclaredSmallIsCaughtByTheRefutation) {
+/// Whether some refutation violation names the declared bound `name`.
+bool NamesDeclared(const Certificate& c, const std::string& name) {
+  for (const std::string& v : c.violations) {
+    if (v.find("declared " + name + " = ") != std::string::npos) return true;
+  }
+  return false;
+}
+
+TEST(CertifierMutation, LargeHiddenForceRateDeclaredSmallIsRefuted) {
   // A 2 m/s^2 force disturbance at 60 rad/s (delta_d ~ 120 m/s^3) declared as 0.003: the
-  // algebra certifies with the declared bound, the simulated V_T leaves the envelope (34),
-  // and the verdict is unknown.
+  // algebra certifies with the declared bound, but the scenario's own d'(t) reaches ~120 at a
+  // sampled time, so the premise is refuted and the verdict is unknown, never certified.
   const VerifyInput in = WithCertifyOption(
       "declared: {delta_d: 0.003}", "        - {axis: x, amplitude: 2.0, omega: 60}\n");
   const Certificate c = Verify(in);
   EXPECT_EQ(c.bounds.delta_d.evidence, "declared");
   EXPECT_GT(c.bounds.delta_d.formula_value, 100.0);
+  EXPECT_GT(c.bounds.delta_d.sampled_value, 100.0);
   EXPECT_NE(c.verdict, "certified") << c.explanation;
-  EXPECT_EQ(c.verdict, "unknown") << c.explanation;
-  EXPECT_FALSE(c.violations.empty());
+  EXPECT_TRUE(c.verdict == "not_certified" || c.verdict == "unknown") << c.verdict;
+  EXPECT_TRUE(NamesDeclared(c, "delta_d")) << c.explanation;
+  const CheckResult check = CheckCertificateJson(CertificateJson(c));
+  EXPECT_TRUE(check.consistent) << (check.mismatches.empty() ? "" : check.mismatches.front());
+  EXPECT_EQ(check.verdict, c.verdict);
 }
 
-TEST(CertifierMutation, SmallUnderDeclaredBoundsAreNotCaughtAndTheCertificateSaysDeclared) {
-  // FINDING (issue 7, reported): a declared bound wins over the formula bound even when it is
-  // below what the tool itself computes from the scenario formulas (which is a lower bound of
-  // the true supremum). Declaring delta_d = delta_tau = 0 for the base problem (formulas:
-  // 0.0028 m/s^3, 0.002 rad/s^3) changes c1 by ~1e-5 -- far too little for the refutation by
-  // simulation to see -- so the verdict stays "certified" on a false premise. What the
-  // certificate does say: both constants have evidence "declared", with the larger
-  // formula_value beside them, so the premise is visible in certificate.json. If Verify is
-  // changed to refuse (or mark "unknown") a declared bound below the formula bound, the first
-  // branch below takes over and this test still passes.
+TEST(CertifierMutation, SmallUnderDeclaredBoundsAreRefutedByTheSampledLowerBound) {
+  // Declaring delta_d = delta_tau = 0 for the base problem (true suprema 0.00248 m/s^3 and
+  // 0.002 rad/s^3) changes c1 by ~1e-5: far too little for V_T(t) to leave its envelope, so
+  // only the check against the scenarios' own sampled d'(t) can see it. Before that check
+  // (session 2's finding) this certified on a false premise.
   const VerifyInput in = WithCertifyOption("declared: {delta_d: 0, delta_tau: 0}");
   const Certificate c = Verify(in);
-  EXPECT_GT(c.bounds.delta_d.formula_value, c.bounds.delta_d.value);
-  EXPECT_GT(c.bounds.delta_tau.formula_value, c.bounds.delta_tau.value);
-  if (c.verdict != "certified") {
-    EXPECT_TRUE(c.verdict == "not_certified" || c.verdict == "unknown") << c.verdict;
-    return;
-  }
+  EXPECT_EQ(c.bounds.delta_d.value, 0.0);
+  EXPECT_GT(c.bounds.delta_d.sampled_value, 0.0);
+  EXPECT_GT(c.bounds.delta_tau.sampled_value, 0.0);
+  EXPECT_TRUE(c.theorem.all_hold) << c.explanation;  // the algebra alone is fooled
+  EXPECT_EQ(c.verdict, "unknown") << c.explanation;
+  EXPECT_TRUE(NamesDeclared(c, "delta_d"));
+  EXPECT_TRUE(NamesDeclared(c, "delta_tau"));
+}
+
+TEST(CertifierMutation, ADeclaredBoundJustBelowTheTrueSupremumIsRefuted) {
+  // Base force disturbance d' = 0.002 [cos(0.1 t), cos(0.1 t + 1), 0]: sup ||d'|| is
+  // 0.002 sqrt(1 + cos 1) = 0.0024823 in closed form (cos^2 a + cos^2(a + 1) = 1 + cos(2a + 1)
+  // cos 1), below the formula bound 0.002 sqrt 2 = 0.0028284. The grid (1001 samples over one
+  // 62.8 s period, bounds.h) comes within ~2e-5 relative of the peak, so 0.2% below it is seen.
+  const double sup = 0.002 * std::sqrt(1.0 + std::cos(1.0));
+  const VerifyInput in = WithCertifyOption("declared: {delta_d: 0.002478}");
+  const Certificate c = Verify(in);
+  EXPECT_LE(c.bounds.delta_d.sampled_value, sup * (1.0 + 1e-12));  // a lower bound, always
+  EXPECT_GE(c.bounds.delta_d.sampled_value, sup * (1.0 - 1e-4));
+  EXPECT_NEAR(c.bounds.delta_d.formula_value, 0.002 * std::sqrt(2.0), 1e-15);
+  EXPECT_NE(c.verdict, "certified") << c.explanation;
+  EXPECT_TRUE(NamesDeclared(c, "delta_d"));
+}
+
+TEST(CertifierMutation, ATightButTrueDeclaredBoundIsAcceptedAndSaysDeclared) {
+  // 0.00249 lies between the true supremum (0.0024823) and the formula's triangle bound
+  // (0.0028284): a true, tighter premise. It certifies, and certificate.json says the value is
+  // declared, with the formula and the sampled values beside it.
+  const VerifyInput in = WithCertifyOption("declared: {delta_d: 0.00249}");
+  const Certificate c = Verify(in);
+  EXPECT_EQ(c.verdict, "certified") << c.explanation;
+  EXPECT_FALSE(NamesDeclared(c, "delta_d"));
   const nlohmann::json j = nlohmann::json::parse(CertificateJson(c));
-  for (const char* name : {"delta_d", "delta_tau"}) {
-    const nlohmann::json& k = j["constants"][name];
-    EXPECT_EQ(k["evidence"], "declared") << name;
-    EXPECT_EQ(k["value"].get<double>(), 0.0) << name;
-    EXPECT_GT(k["formula_value"].get<double>(), 0.0) << name;
-  }
-  EXPECT_TRUE(c.violations.empty());  // the refutation does not see it: the finding
+  const nlohmann::json& k = j["constants"]["delta_d"];
+  EXPECT_EQ(k["evidence"], "declared");
+  EXPECT_EQ(k["value"].get<double>(), 0.00249);
+  EXPECT_GT(k["formula_value"].get<double>(), 0.00249);
+  EXPECT_LT(k["sampled_value"].get<double>(), 0.00249);
+}
+
+TEST(CertifierMutation, ADeclaredBoundWithAJumpStepIsRefuted) {
+  // A jump has no finite derivative: no declared delta_tau can be true for it.
+  std::string t = ShortHoverText();
+  ReplaceOnce(&t, "  seed: 1\n", "  seed: 1\n  declared: {delta_tau: 10}\n");
+  ReplaceOnce(&t, "        - {axis: x, amplitude: 0.01, omega: 0.2}\n",
+              "        - {axis: x, amplitude: 0.01, omega: 0.2}\n"
+              "      steps:\n        - {time: 0.004, rise_time: 0, value: [0, 0, 0.001]}\n");
+  const Certificate c = Verify(InputFrom(t));
+  EXPECT_TRUE(std::isinf(c.bounds.delta_tau.sampled_value));
+  EXPECT_NE(c.verdict, "certified") << c.explanation;
+  EXPECT_TRUE(NamesDeclared(c, "delta_tau")) << c.explanation;
+}
+
+TEST(CertifierMutation, AnUnderDeclaredMu1IsRefuted) {
+  // mu_1 (Assumption 2) of a setpoint at height 1: ||p_r|| = 1, so mu_1 >= 1.
+  const VerifyInput in = WithCertifyOption("declared: {mu_1: 0.5}");
+  const Certificate c = Verify(in);
+  EXPECT_NEAR(c.bounds.mu_1.sampled_value, 1.0, 1e-15);
+  EXPECT_NE(c.verdict, "certified") << c.explanation;
+  EXPECT_TRUE(NamesDeclared(c, "mu_1")) << c.explanation;
 }
 
 // --- Tampered certificate.json -----------------------------------------------------------

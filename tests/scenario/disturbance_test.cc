@@ -121,5 +121,35 @@ TEST(DisturbanceTest, JumpStepIsDiscontinuousAndHasAnInfiniteBound) {
   EXPECT_TRUE(std::isinf(d.DerivativeBound()));
 }
 
+TEST(DisturbanceTest, DerivativeIsTheSlopeOfValue) {
+  // Sinusoids on two axes and a ramp: central differences of Value (h = 1e-6) against
+  // Derivative away from the ramp's corners. The truncation error is h^2/6 sup|d'''| <= 1e-10
+  // here (sup|d'''| = 0.5 * 4^3 = 32) and the rounding error ~ eps |d| / h ~ 1e-9: 1e-7 covers
+  // both with room, and a wrong factor (w, the phase, the ramp slope) is O(1).
+  Disturbance d;
+  d.axes[0].terms.push_back({0.5, 4.0, 0.3});
+  d.axes[2].offset = -1.0;
+  d.axes[2].terms.push_back({0.2, 1.5, -1.0});
+  d.steps.push_back({.time = 1.0, .rise_time = 0.5, .value = Eigen::Vector3d(0.0, 2.0, -1.0)});
+  const double h = 1e-6, tol = 1e-7;
+  for (const double t : {0.0, 0.37, 1.2, 1.45, 2.0, 7.9}) {
+    const Eigen::Vector3d fd = (d.Value(t + h) - d.Value(t - h)) / (2 * h);
+    EXPECT_TRUE(MatricesNear(d.Derivative(t), fd, tol)) << "t = " << t;
+  }
+  EXPECT_NEAR(d.Derivative(1.2)[1], 4.0, kRoundoffTol);  // the ramp's slope 2 / 0.5
+  EXPECT_EQ(d.Derivative(2.0)[1], 0.0);                   // after the ramp
+  EXPECT_FALSE(d.HasJump());
+}
+
+TEST(DisturbanceTest, HasJumpOnlyForANonZeroStepWithoutRise) {
+  Disturbance d;
+  d.steps.push_back({.time = 1.0, .rise_time = 0.0, .value = Eigen::Vector3d::Zero()});
+  EXPECT_FALSE(d.HasJump());  // a zero step changes nothing
+  d.steps.push_back({.time = 2.0, .rise_time = 0.1, .value = Eigen::Vector3d(1.0, 0.0, 0.0)});
+  EXPECT_FALSE(d.HasJump());
+  d.steps.push_back({.time = 3.0, .rise_time = 0.0, .value = Eigen::Vector3d(0.0, 0.0, 1e-9)});
+  EXPECT_TRUE(d.HasJump());
+}
+
 }  // namespace
 }  // namespace quadtune::scenario
