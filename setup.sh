@@ -5,6 +5,9 @@
 #   bash setup.sh test    set up, then build with the ci preset and run the whole test suite;
 #                         then the same suite under ASan + UBSan (asan preset), then the
 #                         libFuzzer targets (fuzz preset, clang): short fuzz runs + regressions
+#   bash setup.sh bench   set up (plus python3-numpy, python3-scipy), build in Release, run the
+#                         benchmark suite and the NumPy/SciPy reference; JSON, table and
+#                         scaling figure in out/bench/ (README "Speed")
 #   bash setup.sh deps    print the Debian packages quadtune needs
 #
 # Installing needs root (or sudo). Without either, install the packages that `deps` prints by
@@ -18,9 +21,12 @@ PACKAGES=(cmake g++ make pkg-config libeigen3-dev libnlopt-cxx-dev libceres-dev 
 # clang, libclang-rt-14-dev (libFuzzer and the clang sanitizer runtimes), libomp-dev (clang's
 # OpenMP) and llvm-14 (llvm-symbolizer, for symbolised fuzzer reports): the fuzz preset only.
 
-install_missing() {
+# The benchmark's plain reference point (tests/bench/numpy_paper.py) only.
+BENCH_PACKAGES=(python3 python3-numpy python3-scipy)
+
+install_missing() {  # $@ = extra packages
   local missing=()
-  for p in "${PACKAGES[@]}"; do
+  for p in "${PACKAGES[@]}" "$@"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
   done
   [ ${#missing[@]} -eq 0 ] && return 0
@@ -57,6 +63,24 @@ case "${1:-}" in
     build release
     ./build/release/src/cli/quadtune simulate problems/ha_park_2022.yaml --out out/ha_park_2022
     ;;
+  bench)
+    install_missing "${BENCH_PACKAGES[@]}"
+    build release
+    mkdir -p out/bench
+    stage "bench: closed loop (tests/bench/simulation_bench.cc)"
+    ./build/release/tests/bench/quadtune_bench --benchmark_min_time=1 \
+        --benchmark_out=out/bench/simulation.json --benchmark_out_format=json
+    stage "bench: tuning, certificate, scaling (tests/bench/tune_bench.cc)"
+    QUADTUNE_SOURCE_DIR="$PWD" ./build/release/tests/bench/quadtune_tune_bench \
+        --benchmark_out=out/bench/tune.json --benchmark_out_format=json
+    stage "bench: NumPy/SciPy reference (tests/bench/numpy_paper.py)"
+    /usr/bin/python3 tests/bench/numpy_paper.py --repetitions 2 > out/bench/numpy.json.tmp
+    mv out/bench/numpy.json.tmp out/bench/numpy.json
+    stage "bench: table and scaling figure"
+    /usr/bin/python3 tests/bench/bench_table.py out/bench
+    gnuplot -e "dir='out/bench'" tests/bench/scaling.gp
+    echo "setup.sh: wrote out/bench/{simulation,tune,numpy}.json, table.md, scaling.svg"
+    ;;
   test)
     # README "Reliability": each stage fails the run on its own; all three always run in CI.
     install_missing
@@ -75,7 +99,7 @@ case "${1:-}" in
     stage "done"
     ;;
   *)
-    sed -n '2,11p' "$0" | sed 's/^# \{0,1\}//'
+    sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'
     exit 2
     ;;
 esac

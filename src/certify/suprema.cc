@@ -98,10 +98,12 @@ class RecordingController final : public control::Controller {
       double t, const model::RigidState& y, const scenario::ReferenceSample& r) const override {
     return inner_.InitialState(t, y, r);
   }
-  void Evaluate(double t, const model::RigidState& y, const scenario::ReferenceSample& r,
-                const control::ControllerState& z, control::ControlOutput* u,
-                control::ControllerState* z_dot, control::ControlSignals* signals) const override {
-    inner_.Evaluate(t, y, r, z, u, z_dot, signals);
+  using control::Controller::Evaluate;
+  void Evaluate(double t, const model::RigidState& y, const model::AngleTrig& trig,
+                const scenario::ReferenceSample& r, const control::ControllerState& z,
+                control::ControlOutput* u, control::ControllerState* z_dot,
+                control::ControlSignals* signals) const override {
+    inner_.Evaluate(t, y, trig, r, z, u, z_dot, signals);
     if (signals != nullptr) last_z_ = z;
   }
   [[nodiscard]] const control::ControllerState& last_z() const { return last_z_; }

@@ -45,8 +45,16 @@ class Controller {
   [[nodiscard]] virtual ControllerState InitialState(double t, const model::RigidState& y,
                                                      const scenario::ReferenceSample& r) const = 0;
   /// Output u and dz/dt at (t, y, r, z). Thread-safe; never throws; `signals` may be null.
-  virtual void Evaluate(double t, const model::RigidState& y, const scenario::ReferenceSample& r,
-                        const ControllerState& z, ControlOutput* u, ControllerState* z_dot,
+  void Evaluate(double t, const model::RigidState& y, const scenario::ReferenceSample& r,
+                const ControllerState& z, ControlOutput* u, ControllerState* z_dot,
+                ControlSignals* signals) const {
+    Evaluate(t, y, model::AngleTrig::Of(y.q), r, z, u, z_dot, signals);
+  }
+  /// Same, with the sines and cosines of the measured angles given (`trig` must be
+  /// model::AngleTrig::Of(y.q)): the closed loop computes them once for plant and controller.
+  virtual void Evaluate(double t, const model::RigidState& y, const model::AngleTrig& trig,
+                        const scenario::ReferenceSample& r, const ControllerState& z,
+                        ControlOutput* u, ControllerState* z_dot,
                         ControlSignals* signals) const = 0;
 
  protected:

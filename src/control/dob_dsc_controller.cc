@@ -49,10 +49,12 @@ ControllerState DobDscController::InitialState(double /*t*/, const model::RigidS
 }
 
 void DobDscController::Evaluate(double /*t*/, const model::RigidState& y,
-                                const scenario::ReferenceSample& r, const ControllerState& z,
-                                ControlOutput* u, ControllerState* z_dot,
-                                ControlSignals* signals) const {
-  const DobDscTerms<double> o = Terms(y, r, z);
+                                const model::AngleTrig& trig, const scenario::ReferenceSample& r,
+                                const ControllerState& z, ControlOutput* u,
+                                ControllerState* z_dot, ControlSignals* signals) const {
+  const Eigen::Matrix<double, 11, 1> z11 = z.head<11>();
+  const DobDscTerms<double> o =
+      ComputeDobDscTerms<double>(gains_, airframe_, y.p, y.p_dot, y.q, trig, y.q_dot, r, z11);
   u->F = o.F;
   u->tau = o.tau;
   if (z_dot != nullptr) {

@@ -63,24 +63,24 @@ struct DobDscTerms {
   V3 rho1_dot, rho2_dot;     ///< (16), (28).
 };
 
-/// Evaluates (8)-(28) at measured (p, p', q, q'), reference r and internal state z.
+/// Evaluates (8)-(28) at measured (p, p', q, q'), reference r and internal state z, with the
+/// sines and cosines of q given (`trig` must be model::AngleTrigT<T>::Of(q)).
 template <typename T>
 DobDscTerms<T> ComputeDobDscTerms(const DobDscGains& k, const model::Airframe& airframe,
                                   const Eigen::Matrix<T, 3, 1>& p,
                                   const Eigen::Matrix<T, 3, 1>& p_dot,
                                   const Eigen::Matrix<T, 3, 1>& q,
+                                  const model::AngleTrigT<T>& trig,
                                   const Eigen::Matrix<T, 3, 1>& q_dot,
                                   const scenario::ReferenceSampleT<T>& r,
                                   const Eigen::Matrix<T, 11, 1>& z) {
-  using std::cos;
-  using std::sin;
   using std::sqrt;
   using V3 = Eigen::Matrix<T, 3, 1>;
   DobDscTerms<T> o;
   // One sine and cosine per angle serve (5) and R(q) of (16).
-  const T c_phi = cos(q[0]), s_phi = sin(q[0]);
-  const T c_theta = cos(q[1]), s_theta = sin(q[1]);
-  const T c_psi = cos(q[2]), s_psi = sin(q[2]);
+  const T c_phi = trig.c[0], s_phi = trig.s[0];
+  const T c_theta = trig.c[1], s_theta = trig.s[1];
+  const T c_psi = trig.c[2], s_psi = trig.s[2];
   // (5)-(6)
   o.phibar = s_phi / c_phi;
   o.thetabar = s_theta / c_theta;
@@ -141,6 +141,19 @@ DobDscTerms<T> ComputeDobDscTerms(const DobDscGains& k, const model::Airframe& a
   return o;
 }
 
+/// Evaluates (8)-(28) at measured (p, p', q, q'), reference r and internal state z.
+template <typename T>
+DobDscTerms<T> ComputeDobDscTerms(const DobDscGains& k, const model::Airframe& airframe,
+                                  const Eigen::Matrix<T, 3, 1>& p,
+                                  const Eigen::Matrix<T, 3, 1>& p_dot,
+                                  const Eigen::Matrix<T, 3, 1>& q,
+                                  const Eigen::Matrix<T, 3, 1>& q_dot,
+                                  const scenario::ReferenceSampleT<T>& r,
+                                  const Eigen::Matrix<T, 11, 1>& z) {
+  return ComputeDobDscTerms<T>(k, airframe, p, p_dot, q, model::AngleTrigT<T>::Of(q), q_dot, r,
+                               z);
+}
+
 class DobDscController final : public Controller {
  public:
   static constexpr int kStateSize = 11;
@@ -154,9 +167,10 @@ class DobDscController final : public Controller {
   /// rho_1(0) = -L_1 p'(0), rho_2(0) = -L_2 q'(0) so that d_hat(0) = tau_hat(0) = 0.
   [[nodiscard]] ControllerState InitialState(double t, const model::RigidState& y,
                                              const scenario::ReferenceSample& r) const override;
-  void Evaluate(double t, const model::RigidState& y, const scenario::ReferenceSample& r,
-                const ControllerState& z, ControlOutput* u, ControllerState* z_dot,
-                ControlSignals* signals) const override;
+  using Controller::Evaluate;
+  void Evaluate(double t, const model::RigidState& y, const model::AngleTrig& trig,
+                const scenario::ReferenceSample& r, const ControllerState& z, ControlOutput* u,
+                ControllerState* z_dot, ControlSignals* signals) const override;
 
   /// All terms of the law at a point (double).
   [[nodiscard]] DobDscTerms<double> Terms(const model::RigidState& y,

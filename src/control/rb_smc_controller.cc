@@ -89,6 +89,7 @@ ControllerState RbSmcController::InitialState(double /*t*/,
 
 void RbSmcController::Evaluate(double /*t*/,
                                const model::RigidState& y,
+                               const model::AngleTrig& /*trig*/,
                                const scenario::ReferenceSample& r,
                                const ControllerState& z,
                                ControlOutput* u,

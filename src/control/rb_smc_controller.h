@@ -233,8 +233,11 @@ class RbSmcController final : public Controller {
                                              const model::RigidState& y,
                                              const scenario::ReferenceSample& r) const override;
   /// z' = [phi_f', theta_f', phi_f'', theta_f''] (whatever the options); signals as above.
+  using Controller::Evaluate;
+  /// (The law takes cos of the measured angles in one thrust option only; `trig` is unused.)
   void Evaluate(double t,
                 const model::RigidState& y,
+                const model::AngleTrig& trig,
                 const scenario::ReferenceSample& r,
                 const ControllerState& z,
                 ControlOutput* u,

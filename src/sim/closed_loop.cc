@@ -44,13 +44,22 @@ Exogenous ClosedLoop::ExogenousAt(double t) const {
 void ClosedLoop::EvaluateController(const Exogenous& e, const State& x, const NoiseSample& n,
                                     control::ControlOutput* u, control::ControllerState* z_dot,
                                     Sample* sample) const {
+  model::RigidState y = PlantPart(x);
+  EvaluateController(e, x, n, model::AngleTrig::Of(y.q + n.q), u, z_dot, sample);
+}
+
+void ClosedLoop::EvaluateController(const Exogenous& e, const State& x, const NoiseSample& n,
+                                    const model::AngleTrig& measured_trig,
+                                    control::ControlOutput* u, control::ControllerState* z_dot,
+                                    Sample* sample) const {
   const int nz = controller_.state_size();
   model::RigidState y = PlantPart(x);
   if (sample != nullptr) sample->x = y;
   y.q += n.q;
   y.q_dot += n.q_dot;
   const control::ControllerState z = x.tail(nz);
-  controller_.Evaluate(e.t, y, e.r, z, u, z_dot, sample != nullptr ? &sample->s : nullptr);
+  controller_.Evaluate(e.t, y, measured_trig, e.r, z, u, z_dot,
+                       sample != nullptr ? &sample->s : nullptr);
   if (sample != nullptr) {
     sample->t = e.t;
     sample->u = *u;
@@ -62,9 +71,14 @@ void ClosedLoop::EvaluateController(const Exogenous& e, const State& x, const No
 
 void ClosedLoop::PlantDerivative(const Exogenous& e, const State& x,
                                  const control::ControlOutput& u, State* x_dot) const {
+  PlantDerivative(e, x, model::AngleTrig::Of(x.segment<3>(6)), u, x_dot);
+}
+
+void ClosedLoop::PlantDerivative(const Exogenous& e, const State& x, const model::AngleTrig& trig,
+                                 const control::ControlOutput& u, State* x_dot) const {
   const model::RigidState s = PlantPart(x);
   Eigen::Vector3d p_ddot, q_ddot;
-  model::PlantAccelerations(plant_, s, u.F, u.tau, e.d, e.tau_d, &p_ddot, &q_ddot);
+  model::PlantAccelerations(plant_, s, trig, u.F, u.tau, e.d, e.tau_d, &p_ddot, &q_ddot);
   x_dot->segment<3>(0) = s.p_dot;
   x_dot->segment<3>(3) = p_ddot;
   x_dot->segment<3>(6) = s.q_dot;
@@ -77,8 +91,15 @@ void ClosedLoop::Derivative(const Exogenous& e, const State& x, const NoiseSampl
   x_dot->resize(size());
   control::ControlOutput u;
   control::ControllerState z_dot(nz);
-  EvaluateController(e, x, n, &u, &z_dot, sample);
-  PlantDerivative(e, x, u, x_dot);
+  // One set of sines and cosines for plant and controller unless the measured angles differ.
+  const Eigen::Vector3d q = x.segment<3>(6);
+  const model::AngleTrig trig = model::AngleTrig::Of(q);
+  if (n.q.isZero()) {
+    EvaluateController(e, x, n, trig, &u, &z_dot, sample);
+  } else {
+    EvaluateController(e, x, n, model::AngleTrig::Of(q + n.q), &u, &z_dot, sample);
+  }
+  PlantDerivative(e, x, trig, u, x_dot);
   x_dot->tail(nz) = z_dot;
 }
 

@@ -72,9 +72,16 @@ class ClosedLoop {
                           control::ControlOutput* u, control::ControllerState* z_dot,
                           Sample* sample) const;
 
+  /// Same, with the sines and cosines of the measured angles q + n.q given.
+  void EvaluateController(const Exogenous& e, const State& x, const NoiseSample& n,
+                          const model::AngleTrig& measured_trig, control::ControlOutput* u,
+                          control::ControllerState* z_dot, Sample* sample) const;
   /// Plant alone with the command held: the first 12 entries of x' (sampled loop).
   void PlantDerivative(const Exogenous& e, const State& x, const control::ControlOutput& u,
                        State* x_dot) const;
+  /// Same, with the sines and cosines of the true angles given.
+  void PlantDerivative(const Exogenous& e, const State& x, const model::AngleTrig& trig,
+                       const control::ControlOutput& u, State* x_dot) const;
   void PlantDerivative(double t, const State& x, const control::ControlOutput& u,
                        State* x_dot) const {
     PlantDerivative(ExogenousAt(t), x, u, x_dot);

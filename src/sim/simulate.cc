@@ -349,16 +349,25 @@ SimulationResult ContinuousDopri5(const ClosedLoop& loop, const SimulationOption
   const double eps_t = 1e-9 * std::min(ts, o.step);
   const std::int64_t segments = noisy ? static_cast<std::int64_t>(std::ceil(T / o.NoisePeriod() - 1e-9)) : 1;
   const int n = loop.size();
-  State x = loop.InitialState(), f0(n), scratch(n), scratch_dot(n);
+  State x = loop.InitialState(), f0(n), scratch(n);
   NoiseSample noise;
   Sample sample;
   std::int64_t next_k = 0;  // next sample index
   double h = o.step;
   auto sample_time = [&](std::int64_t k) { return static_cast<double>(k) * ts; };
+  // Reference and disturbances at the last time asked for: stages 6 and 7 of a step share
+  // t + h, and the step's checks use it again (ExogenousAt is a function of t alone).
+  Exogenous exo_cache = loop.ExogenousAt(0.0);
+  auto exogenous = [&](double t) -> const Exogenous& {
+    if (t != exo_cache.t) exo_cache = loop.ExogenousAt(t);
+    return exo_cache;
+  };
+  control::ControlOutput u_sample;
+  control::ControllerState z_dot_sample(loop.controller().state_size());
   for (std::int64_t s = 0; s < segments; ++s) {
     const double t0 = noisy ? static_cast<double>(s) * o.NoisePeriod() : 0.0;
     const double t1 = noisy ? std::min(T, static_cast<double>(s + 1) * o.NoisePeriod()) : T;
-    const Exogenous e_start = loop.ExogenousAt(t0);
+    const Exogenous e_start = exogenous(t0);
     if (Verdict v = CheckState(t0, x, e_start.r.p, o); v.stop()) {
       Finish(v, t0, &res);
       return res;
@@ -370,8 +379,7 @@ SimulationResult ContinuousDopri5(const ClosedLoop& loop, const SimulationOption
     if (record) obs->OnSample(next_k++, sample);
     auto on_step = [&](const DenseStep& dense, const State& x_new) -> Verdict {
       const double t_new = dense.t0 + dense.h;
-      const Eigen::Vector3d p_r = loop.scenario().reference.Sample(t_new).p;
-      if (Verdict v = CheckState(t_new, x_new, p_r, o); v.stop()) return v;
+      if (Verdict v = CheckState(t_new, x_new, exogenous(t_new).r.p, o); v.stop()) return v;
       if (obs == nullptr) return {};
       // Samples strictly inside this step, and at its end unless that is the segment's end
       // (those are taken at the next segment's start, with its noise).
@@ -379,14 +387,19 @@ SimulationResult ContinuousDopri5(const ClosedLoop& loop, const SimulationOption
         const double tk = sample_time(next_k);
         if (tk > t_new + eps_t || std::abs(tk - t1) <= eps_t) break;
         scratch = dense.At(tk);
-        loop.Derivative(tk, scratch, noise, &scratch_dot, &sample);
+        // A sample needs the controller only (command, signals), not the plant's derivative.
+        loop.EvaluateController(loop.ExogenousAt(tk), scratch, noise, &u_sample,
+                                &z_dot_sample, &sample);
         ++res.rhs_evaluations;
         obs->OnSample(next_k++, sample);
       }
       return {};
     };
-    Verdict v = Dopri5([&](double t, const State& xx, State* dx) { loop.Derivative(t, xx, noise, dx, nullptr); },
-                       t0, t1, &x, &f0, &h, o, &res, on_step);
+    Verdict v = Dopri5(
+        [&](double t, const State& xx, State* dx) {
+          loop.Derivative(exogenous(t), xx, noise, dx, nullptr);
+        },
+        t0, t1, &x, &f0, &h, o, &res, on_step);
     if (v.stop()) {
       Finish(v, v.t, &res);
       return res;

@@ -45,6 +45,7 @@ void RunPaper(benchmark::State& state, const sim::SimulationOptions& options) {
   state.counters["steps"] = static_cast<double>(out.sim.steps);
   state.counters["rhs"] = static_cast<double>(out.sim.rhs_evaluations);
   state.counters["rmse_steady"] = out.metrics.rmse_steady;
+  state.counters["completed"] = out.sim.status == sim::SimulationStatus::kCompleted ? 1.0 : 0.0;
   state.counters["sim_s_per_wall_s"] =
       benchmark::Counter(60.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
@@ -57,7 +58,17 @@ void BM_PaperRk4(benchmark::State& state) {
   RunPaper(state, o);
 }
 // 1 ms (the reference), and larger steps; sample period is the smallest multiple of the step >= 1 ms.
-BENCHMARK(BM_PaperRk4)->Arg(10)->Arg(20)->Arg(50)->Arg(100)->Arg(200)->Unit(benchmark::kMillisecond);
+// RK4's stability bound here is about 2.8 / 100 1/s (the filters' Gamma = 0.01 s): 25 ms is the
+// last step below it, 30 ms the first above (the run diverges; its status says so).
+BENCHMARK(BM_PaperRk4)
+    ->Arg(10)
+    ->Arg(20)
+    ->Arg(50)
+    ->Arg(100)
+    ->Arg(200)
+    ->Arg(250)
+    ->Arg(300)
+    ->Unit(benchmark::kMillisecond);
 
 void BM_PaperDopri5(benchmark::State& state) {
   sim::SimulationOptions o;
@@ -75,6 +86,7 @@ BENCHMARK(BM_PaperDopri5)
     ->Args({6, 1})
     ->Args({6, 10})
     ->Args({8, 10})
+    ->Args({8, 1})  // the converged steady RMSE on the 1 ms grid (the table's reference)
     ->Unit(benchmark::kMillisecond);
 
 // The same 60 s simulation written the direct way (naive_closed_loop.h), RK4 at 1 ms: the

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "control/dob_dsc_controller.h"
 #include "test_controllers.h"
 #include "test_utils/matrices_near.h"
 #include "test_utils/paper_problem.h"
@@ -24,14 +25,17 @@ class RecordingController final : public control::Controller {
     z << y.p[0] + 100.0;
     return z;
   }
+  using control::Controller::Evaluate;
   void Evaluate(double,
                 const model::RigidState& y,
+                const model::AngleTrig& trig,
                 const scenario::ReferenceSample&,
                 const control::ControllerState& z,
                 control::ControlOutput* u,
                 control::ControllerState* z_dot,
                 control::ControlSignals* s) const override {
     seen = y;
+    seen_trig = trig;
     u->F = 7.0;
     u->tau = Eigen::Vector3d(0.1, 0.2, 0.3);
     if (z_dot != nullptr) {
@@ -41,6 +45,7 @@ class RecordingController final : public control::Controller {
     if (s != nullptr) *s = control::ControlSignals{};
   }
   mutable model::RigidState seen;
+  mutable model::AngleTrig seen_trig;
 };
 
 TEST(ClosedLoopTest, StateLayoutIsPlantThenController) {
@@ -113,6 +118,62 @@ TEST(ClosedLoopTest, ControllerSeesNoisyAttitudeWhileThePlantAndSampleKeepTheTru
   EXPECT_TRUE(MatricesNear(smp.tau_d, s.tau_d.Value(1.5), 0.0));
   // And the controller's z' is the tail of x'.
   EXPECT_EQ(x_dot[12], -2.0 * x[12]);
+}
+
+TEST(ClosedLoopTest, TheSinesAndCosinesTheControllerGetsAreThoseOfTheAnglesItMeasures) {
+  // Shared with the plant when there is no attitude noise; its own when there is. Exact: the
+  // same libm calls on the same doubles.
+  const model::Airframe a = quadtune::testing::PaperAirframe();
+  const RecordingController c;
+  scenario::Scenario s = quadtune::testing::PaperScenario();
+  s.initial.q = {0.1, -0.2, 0.3};
+  const ClosedLoop loop(a, c, s);
+  const State x = loop.InitialState();
+  State x_dot;
+  const model::AngleTrig truth = model::AngleTrig::Of(s.initial.q);
+  loop.Derivative(0.5, x, NoiseSample{}, &x_dot, nullptr);
+  EXPECT_TRUE(MatricesNear(c.seen_trig.c, truth.c, 0.0));
+  EXPECT_TRUE(MatricesNear(c.seen_trig.s, truth.s, 0.0));
+  NoiseSample n;
+  n.q = {0.01, -0.02, 0.03};
+  loop.Derivative(0.5, x, n, &x_dot, nullptr);
+  const model::AngleTrig noisy = model::AngleTrig::Of(s.initial.q + n.q);
+  EXPECT_TRUE(MatricesNear(c.seen_trig.c, noisy.c, 0.0));
+  EXPECT_TRUE(MatricesNear(c.seen_trig.s, noisy.s, 0.0));
+  // Noise on the rates only: the angles, hence the sines and cosines, are the true ones.
+  n.q.setZero();
+  n.q_dot = {0.1, 0.1, 0.1};
+  loop.Derivative(0.5, x, n, &x_dot, nullptr);
+  EXPECT_TRUE(MatricesNear(c.seen_trig.c, truth.c, 0.0));
+}
+
+TEST(ClosedLoopTest, SharedTrigonometryGivesTheSameDerivativeAsSeparateEvaluation) {
+  // The DOB-DSC loop's x' against the controller and the plant evaluated on their own (each
+  // computing its sines and cosines): bit for bit, with and without attitude noise.
+  const model::Airframe a = quadtune::testing::PaperAirframe();
+  const control::DobDscController c(control::DobDscGains::HaPark2022(), a);
+  scenario::Scenario s = quadtune::testing::PaperScenario();
+  s.initial.q = {0.1, -0.2, 0.3};
+  s.initial.q_dot = {0.5, 0.4, -0.5};
+  const ClosedLoop loop(a, c, s);
+  const State x = loop.InitialState();
+  for (const Eigen::Vector3d& nq : {Eigen::Vector3d::Zero().eval(), Eigen::Vector3d(0.01, 0.0, -0.02)}) {
+    NoiseSample n;
+    n.q = nq;
+    State x_dot;
+    loop.Derivative(1.25, x, n, &x_dot, nullptr);
+    const Exogenous e = loop.ExogenousAt(1.25);
+    model::RigidState y = s.initial;
+    y.q += n.q;
+    control::ControlOutput u;
+    control::ControllerState z_dot;
+    c.Evaluate(1.25, y, e.r, x.tail(11), &u, &z_dot, nullptr);
+    Eigen::Vector3d p_ddot, q_ddot;
+    model::PlantAccelerations(a, s.initial, u.F, u.tau, e.d, e.tau_d, &p_ddot, &q_ddot);
+    EXPECT_TRUE(MatricesNear(x_dot.segment<3>(3), p_ddot, 0.0));
+    EXPECT_TRUE(MatricesNear(x_dot.segment<3>(9), q_ddot, 0.0));
+    EXPECT_TRUE(MatricesNear(x_dot.tail(11), z_dot, 0.0));
+  }
 }
 
 TEST(ClosedLoopTest, PlantDerivativeIsThePlantOfEquations1And2) {

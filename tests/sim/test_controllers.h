@@ -26,8 +26,10 @@ class OscillatorController final : public control::Controller {
     z << z0_, v0_;
     return z;
   }
+  using control::Controller::Evaluate;
   void Evaluate(double,
                 const model::RigidState&,
+                const model::AngleTrig& /*trig*/,
                 const scenario::ReferenceSample&,
                 const control::ControllerState& z,
                 control::ControlOutput* u,
@@ -67,8 +69,10 @@ class ConstantController final : public control::Controller {
       double, const model::RigidState&, const scenario::ReferenceSample&) const override {
     return control::ControllerState(0);
   }
+  using control::Controller::Evaluate;
   void Evaluate(double t,
                 const model::RigidState&,
+                const model::AngleTrig& /*trig*/,
                 const scenario::ReferenceSample&,
                 const control::ControllerState&,
                 control::ControlOutput* u,
@@ -95,8 +99,10 @@ class MeasurementEcho final : public control::Controller {
       double, const model::RigidState&, const scenario::ReferenceSample&) const override {
     return control::ControllerState(0);
   }
+  using control::Controller::Evaluate;
   void Evaluate(double,
                 const model::RigidState& y,
+                const model::AngleTrig& /*trig*/,
                 const scenario::ReferenceSample&,
                 const control::ControllerState&,
                 control::ControlOutput* u,
