@@ -67,11 +67,15 @@ def main():
     w("| one right-hand side of the 23-state loop | %s | 1 | | | |" % fmt_ms(rhs["cpu_ms"]))
 
     def row(label, b):
-        ok = b.get("completed", 1.0) == 1.0 and abs(b["rmse_steady"] - conv) <= RMSE_REL_TOL * conv
-        w("| %s | %s | %d | %s | %s | %.1f |" % (
-            label, fmt_ms(b["cpu_ms"]), b.get("rhs", 0),
-            ("%.8g" % b["rmse_steady"]) if b.get("completed", 1.0) == 1.0 else "diverged",
-            "yes" if ok else "no", naive / b["cpu_ms"]))
+        done = b.get("completed", 1.0) == 1.0
+        ok = done and abs(b["rmse_steady"] - conv) <= RMSE_REL_TOL * conv
+        if done:
+            w("| %s | %s | %d | %.8g | %s | %.1f |" % (
+                label, fmt_ms(b["cpu_ms"]), b.get("rhs", 0), b["rmse_steady"],
+                "yes" if ok else "no", naive / b["cpu_ms"]))
+        else:
+            w("| %s | stopped after %d RHS | | unstable: the run stopped | no | |"
+              % (label, b.get("rhs", 0)))
         return ok
 
     largest_ok = None

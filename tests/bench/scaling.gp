@@ -1,11 +1,11 @@
 # Scaling of tuning cost (issue 8), from the .dat files bench_table.py writes:
 #   gnuplot -e "dir='out/bench'" tests/bench/scaling.gp   ->  dir/scaling.svg
 if (!exists("dir")) dir = "out/bench"
-set terminal svg size 1200,380 dynamic font "sans,12"
+set terminal svg size 1200,380 dynamic noenhanced font "sans,12"
 set output dir."/scaling.svg"
 set multiplot layout 1,3
 set grid
-set key top left
+set key left top Left reverse
 set title "objective evaluation vs scenarios (60 s each)"
 set xlabel "scenarios"
 set ylabel "wall time [ms]"
