@@ -25,6 +25,13 @@ void MetricsAccumulator::OnSample(std::int64_t /*k*/, const sim::Sample& s) {
   sum_tau2_ += s.u.tau.cwiseAbs2();
   tilt_max_ = std::max(tilt_max_, sim::Tilt(s.x.q));
   const model::RotorCommand rc = model::MixInverse(airframe_, F, s.u.tau);
+  const Eigen::Vector4d usage = rc.w_squared / (airframe_.w_max * airframe_.w_max);
+  if (n_ == 0) {
+    usage_max_ = usage.maxCoeff();
+    usage_min_ = usage.minCoeff();
+  }
+  usage_max_ = std::max(usage_max_, usage.maxCoeff());
+  usage_min_ = std::min(usage_min_, usage.minCoeff());
   if (F <= 0.0) ++n_nonpos_;
   if (F <= 0.0 || rc.saturated()) ++n_sat_;
   Eigen::Vector3d eq = s.x.q - s.s.q_d;
@@ -66,6 +73,8 @@ Metrics MetricsAccumulator::Finish(const sim::SimulationResult& result) const {
     m.tilt_max_deg = tilt_max_ * 180.0 / std::numbers::pi;
     m.saturation_fraction = static_cast<double>(n_sat_) / n;
     m.thrust_nonpositive_fraction = static_cast<double>(n_nonpos_) / n;
+    m.rotor_usage_max = usage_max_;
+    m.rotor_usage_min = usage_min_;
     m.attitude_error_max = *std::max_element(eq_.begin(), eq_.end());
     // Settling: the first sample time after which the error never leaves the band.
     std::size_t last_out = eq_.size();

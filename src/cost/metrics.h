@@ -46,6 +46,11 @@ struct Metrics {
   Eigen::Vector3d input_overshoot_torque = Eigen::Vector3d::Constant(kNaN);  ///< Same per |tau_i|.
   double saturation_fraction = kNaN;     ///< Share of samples with a rotor out of range or F <= 0.
   double thrust_nonpositive_fraction = kNaN;  ///< Share of samples with F <= 0.
+  /// max over samples and rotors of w_i^2 / w_max^2 from (3)'s inverse: <= 1 means every command
+  /// is within the rotor limit; 1 - rotor_usage_max is the thrust headroom of the busiest rotor.
+  double rotor_usage_max = kNaN;
+  /// min over samples and rotors of w_i^2 / w_max^2: < 0 means a rotor would have to push down.
+  double rotor_usage_min = kNaN;
   std::vector<Eigen::Vector3d> steady_errors;  ///< e_p in the window, if kept.
 };
 
@@ -60,6 +65,7 @@ class MetricsAccumulator final : public sim::SampleObserver {
   model::Airframe airframe_;
   MetricsOptions options_;
   std::int64_t n_ = 0, n_ss_ = 0, n_sat_ = 0, n_nonpos_ = 0;
+  double usage_max_ = 0.0, usage_min_ = 0.0;
   double sum_e2_ = 0.0, err_max_ = 0.0, f_min_ = 0.0, f_max_ = 0.0, f_max_ss_ = 0.0, sum_f2_ = 0.0,
          tilt_max_ = 0.0;
   Eigen::Vector3d sum_e2_axis_ = Eigen::Vector3d::Zero(), dtilde_max_ = Eigen::Vector3d::Zero(),

@@ -10,7 +10,7 @@ const std::vector<std::string>& GoalMetricNames() {
       "rmse_steady",          "err_max_steady",         "thrust_max",
       "torque_abs_max",       "torque_rms",             "input_overshoot_thrust",
       "input_overshoot_torque", "settling_time_attitude", "saturation_fraction",
-      "tilt_max_deg",         "thrust_nonpositive_fraction"};
+      "tilt_max_deg",         "thrust_nonpositive_fraction", "rotor_usage_max"};
   return names;
 }
 
@@ -28,6 +28,7 @@ double GoalMetricValue(const Metrics& m, const std::string& name) {
   else if (name == "saturation_fraction") v = m.saturation_fraction;
   else if (name == "tilt_max_deg") v = m.tilt_max_deg;
   else if (name == "thrust_nonpositive_fraction") v = m.thrust_nonpositive_fraction;
+  else if (name == "rotor_usage_max") v = m.rotor_usage_max;
   return std::isfinite(v) ? v : kFailurePenalty;
 }
 

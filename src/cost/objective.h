@@ -43,7 +43,8 @@ struct ObjectiveOptions {
 
 /// Metric names a goal can use: rmse_steady, err_max_steady, thrust_max, torque_abs_max,
 /// torque_rms, input_overshoot_thrust, input_overshoot_torque, settling_time_attitude,
-/// saturation_fraction, tilt_max_deg, thrust_nonpositive_fraction (per-axis metrics: max over axes).
+/// saturation_fraction, tilt_max_deg, thrust_nonpositive_fraction, rotor_usage_max (per-axis
+/// metrics: max over axes).
 [[nodiscard]] const std::vector<std::string>& GoalMetricNames();
 /// Value of metric `name` of a run; kFailurePenalty if the run did not complete or it is NaN.
 [[nodiscard]] double GoalMetricValue(const Metrics& m, const std::string& name);

@@ -37,6 +37,8 @@ ordered_json MetricsObject(const ScenarioMetrics& r) {
   j["input_overshoot_torque"] = Vec(m.input_overshoot_torque);
   j["saturation_fraction"] = Num(m.saturation_fraction);
   j["thrust_nonpositive_fraction"] = Num(m.thrust_nonpositive_fraction);
+  j["rotor_usage_max"] = Num(m.rotor_usage_max);
+  j["rotor_usage_min"] = Num(m.rotor_usage_min);
   j["samples"] = m.samples;
   j["steady_samples"] = m.steady_samples;
   j["integrator_steps"] = r.steps;

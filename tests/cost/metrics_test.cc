@@ -4,10 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <vector>
 
+#include "cost/objective.h"
 #include "model/mixer.h"
 #include "test_utils/matrices_near.h"
 #include "test_utils/paper_problem.h"
@@ -267,6 +269,38 @@ TEST_F(MetricsTest, SaturationCountsNonPositiveThrustAndUnflyableRotorCommands) 
   const Metrics m = acc.Finish(Completed(5.0));
   EXPECT_NEAR(m.saturation_fraction, 4.0 / 6.0, kRoundoffTol);
   EXPECT_NEAR(m.thrust_nonpositive_fraction, 2.0 / 6.0, kRoundoffTol);
+}
+
+TEST_F(MetricsTest, RotorUsageIsTheLargestAndSmallestSquaredSpeedOverTheLimitsSquare) {
+  // Closed form of the inverse of (3): w_i^2 = F/4b +- tau_1,2/2lb +- tau_3/4c. Hover gives
+  // every rotor h = m g / (4 b w_max^2) = m g / MaxThrust; a yaw torque 0.4 c w_max^2 moves two
+  // rotors up and two down by exactly 0.1 of w_max^2; half the largest thrust gives 0.5.
+  MetricsAccumulator acc(a_, MetricsOptions{});
+  const double h = a_.m * a_.g / a_.MaxThrust();
+  const double w2max = a_.w_max * a_.w_max;
+  sim::Sample s = Hover(a_, 0.0);
+  acc.OnSample(0, s);
+  s = Hover(a_, 1.0);
+  s.u.tau = V3(0.0, 0.0, 0.4 * a_.c * w2max);
+  acc.OnSample(1, s);
+  s = Hover(a_, 2.0);
+  s.u.F = 0.5 * a_.MaxThrust();
+  acc.OnSample(2, s);
+  const Metrics m = acc.Finish(Completed(2.0));
+  EXPECT_NEAR(m.rotor_usage_max, std::max(h + 0.1, 0.5), kRoundoffTol);
+  EXPECT_NEAR(m.rotor_usage_min, std::min(h - 0.1, 0.5), kRoundoffTol);
+  EXPECT_NEAR(GoalMetricValue(m, "rotor_usage_max"), m.rotor_usage_max, 0.0);
+  // A command above the limit reads above 1, one that needs a rotor to push below 0.
+  MetricsAccumulator over(a_, MetricsOptions{});
+  s = Hover(a_, 0.0);
+  s.u.F = 1.25 * a_.MaxThrust();
+  over.OnSample(0, s);
+  s.u.F = 0.0;
+  s.u.tau = V3(0.0, 0.0, 0.4 * a_.c * w2max);
+  over.OnSample(1, s);
+  const Metrics mo = over.Finish(Completed(1.0));
+  EXPECT_NEAR(mo.rotor_usage_max, 1.25, kRoundoffTol);
+  EXPECT_NEAR(mo.rotor_usage_min, -0.1, kRoundoffTol);
 }
 
 }  // namespace
