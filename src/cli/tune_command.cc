@@ -198,15 +198,9 @@ int RunTune(const TuneArgs& a, Context& ctx) {
   // the certificate goal, else the problem's certify: mode.
   std::optional<certify::Certificate> cert;
   if (best.type == "dob_dsc") {
-    certify::VerifyInput in;
-    in.problem_name = p.name;
-    in.airframe = p.airframe;
+    certify::VerifyInput in = problem::VerifyInputOf(p, summary.threads);
     in.gains = best.dob_dsc;
-    in.simulation = p.simulation;
-    in.metrics = p.metrics;
-    in.scenarios = p.scenarios;
-    in.options = certificate_goal ? *certificate_goal : p.certify;
-    in.threads = summary.threads;
+    if (certificate_goal) in.options = *certificate_goal;
     try {
       cert = certify::Verify(in);
     } catch (const InputError& e) {

@@ -30,15 +30,7 @@ int RunVerify(const VerifyArgs& a, Context& ctx) {
     throw InputError("controller.type: Theorem 1 is about the DOB-DSC law; got '" +
                      p.controller.type + "' (verify needs type dob_dsc)");
   }
-  certify::VerifyInput in;
-  in.problem_name = p.name;
-  in.airframe = p.airframe;
-  in.gains = p.controller.dob_dsc;
-  in.simulation = p.simulation;
-  in.metrics = p.metrics;
-  in.scenarios = p.scenarios;
-  in.options = p.certify;
-  in.threads = a.threads;
+  certify::VerifyInput in = problem::VerifyInputOf(p, a.threads);
   if (!a.mode.empty()) {
     const auto m = certify::ParseMode(a.mode);
     if (!m) throw InputError("--mode: expected strict or paper, got '" + a.mode + "'");

@@ -1,1 +1,18 @@
 #include "problem/problem.h"
+
+namespace quadtune::problem {
+
+certify::VerifyInput VerifyInputOf(const Problem& problem, int threads) {
+  certify::VerifyInput in;
+  in.problem_name = problem.name;
+  in.airframe = problem.airframe;
+  in.gains = problem.controller.dob_dsc;
+  in.simulation = problem.simulation;
+  in.metrics = problem.metrics;
+  in.scenarios = problem.scenarios;
+  in.options = problem.certify;
+  in.threads = threads;
+  return in;
+}
+
+}  // namespace quadtune::problem

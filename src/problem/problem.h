@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "certify/options.h"
+#include "certify/verify.h"
 #include "control/controller_spec.h"
 #include "cost/metrics.h"
 #include "cost/objective.h"
@@ -73,5 +74,9 @@ struct Problem {
 [[nodiscard]] ControllerSpec LoadGainsString(const std::string& text,
                                              const std::string& file_name = "<string>");
 [[nodiscard]] std::string SaveGainsString(const ControllerSpec& controller);
+
+/// What `quadtune verify` certifies for a problem: its airframe, DOB-DSC gains, simulation,
+/// metrics, scenarios and certify options, on `threads` threads.
+[[nodiscard]] certify::VerifyInput VerifyInputOf(const Problem& problem, int threads = 1);
 
 }  // namespace quadtune::problem

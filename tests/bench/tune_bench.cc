@@ -165,15 +165,7 @@ void BM_SetSampledCertificate(benchmark::State& state) {
   const char* root = std::getenv("QUADTUNE_SOURCE_DIR");
   const problem::Problem p = problem::LoadProblemFile(
       std::string(root ? root : ".") + "/problems/hover_450_certified.yaml");
-  certify::VerifyInput in;
-  in.problem_name = p.name;
-  in.airframe = p.airframe;
-  in.gains = p.controller.dob_dsc;
-  in.simulation = p.simulation;
-  in.metrics = p.metrics;
-  in.scenarios = p.scenarios;
-  in.options = p.certify;
-  in.threads = 1;
+  const certify::VerifyInput in = problem::VerifyInputOf(p, 1);
   std::string verdict;
   for (auto _ : state) {
     const certify::Certificate c = certify::Verify(in);

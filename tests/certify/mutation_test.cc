@@ -65,15 +65,7 @@ std::string ShortHoverText() {
 
 VerifyInput InputFrom(const std::string& text) {
   const problem::Problem p = problem::LoadProblemString(text, "hover_450_certified (short)");
-  VerifyInput in;
-  in.problem_name = p.name;
-  in.airframe = p.airframe;
-  in.gains = p.controller.dob_dsc;
-  in.simulation = p.simulation;
-  in.metrics = p.metrics;
-  in.scenarios = p.scenarios;
-  in.options = p.certify;
-  return in;
+  return problem::VerifyInputOf(p);
 }
 
 VerifyInput Base() { return InputFrom(ShortHoverText()); }

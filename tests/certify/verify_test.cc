@@ -16,15 +16,7 @@ namespace {
 
 VerifyInput FromProblem(const std::string& file) {
   const problem::Problem p = problem::LoadProblemFile(file);
-  VerifyInput in;
-  in.problem_name = p.name;
-  in.airframe = p.airframe;
-  in.gains = p.controller.dob_dsc;
-  in.simulation = p.simulation;
-  in.metrics = p.metrics;
-  in.scenarios = p.scenarios;
-  in.options = p.certify;
-  return in;
+  return problem::VerifyInputOf(p);
 }
 
 /// The certified problem with a shorter horizon (its 1e-7 s RK4 step makes every 0.01 s of
