@@ -23,7 +23,7 @@ void MetricsAccumulator::OnSample(std::int64_t /*k*/, const sim::Sample& s) {
   sum_f2_ += F * F;
   tau_max_ = tau_max_.cwiseMax(s.u.tau.cwiseAbs());
   sum_tau2_ += s.u.tau.cwiseAbs2();
-  tilt_max_ = std::max(tilt_max_, sim::Tilt(s.x.q));
+  cos_tilt_min_ = std::min(cos_tilt_min_, sim::CosTilt(s.x.q));
   const model::RotorCommand rc = model::MixInverse(airframe_, F, s.u.tau);
   const Eigen::Vector4d usage = rc.w_squared / (airframe_.w_max * airframe_.w_max);
   if (n_ == 0) {
@@ -36,8 +36,16 @@ void MetricsAccumulator::OnSample(std::int64_t /*k*/, const sim::Sample& s) {
   if (F <= 0.0 || rc.saturated()) ++n_sat_;
   Eigen::Vector3d eq = s.x.q - s.s.q_d;
   eq[2] = std::remainder(eq[2], 2.0 * std::numbers::pi);  // yaw error wrapped to (-pi, pi]
-  t_.push_back(s.t);
-  eq_.push_back(eq.norm());
+  const double eq_norm = eq.norm();
+  if (n_ == 0) {
+    t_first_ = s.t;
+    eq_max_ = eq_norm;
+  }
+  eq_max_ = std::max(eq_max_, eq_norm);
+  if (last_out_) t_after_out_ = s.t;
+  last_out_ = eq_norm > options_.settling_band;
+  any_out_ = any_out_ || last_out_;
+  t_last_ = s.t;
   ++n_;
   // The window is [t_ss, T]; the tolerance absorbs k * sample_period rounding.
   if (s.t >= options_.t_ss - 1e-9) {
@@ -70,28 +78,21 @@ Metrics MetricsAccumulator::Finish(const sim::SimulationResult& result) const {
     m.thrust_rms = std::sqrt(sum_f2_ / n);
     m.torque_abs_max = tau_max_;
     m.torque_rms = (sum_tau2_ / n).cwiseSqrt();
-    m.tilt_max_deg = tilt_max_ * 180.0 / std::numbers::pi;
+    m.tilt_max_deg = std::acos(std::clamp(cos_tilt_min_, -1.0, 1.0)) * 180.0 / std::numbers::pi;
     m.saturation_fraction = static_cast<double>(n_sat_) / n;
     m.thrust_nonpositive_fraction = static_cast<double>(n_nonpos_) / n;
     m.rotor_usage_max = usage_max_;
     m.rotor_usage_min = usage_min_;
-    m.attitude_error_max = *std::max_element(eq_.begin(), eq_.end());
+    m.attitude_error_max = eq_max_;
     // Settling: the first sample time after which the error never leaves the band.
-    std::size_t last_out = eq_.size();
-    for (std::size_t i = eq_.size(); i-- > 0;) {
-      if (eq_[i] > options_.settling_band) {
-        last_out = i;
-        break;
-      }
-    }
-    if (last_out == eq_.size()) {
-      m.settling_time_attitude = t_.front();
+    if (!any_out_) {
+      m.settling_time_attitude = t_first_;
       m.attitude_settled = true;
-    } else if (last_out + 1 < eq_.size()) {
-      m.settling_time_attitude = t_[last_out + 1];
+    } else if (!last_out_) {
+      m.settling_time_attitude = t_after_out_;
       m.attitude_settled = true;
     } else {
-      m.settling_time_attitude = t_.back();
+      m.settling_time_attitude = t_last_;
       m.attitude_settled = false;
     }
   }

@@ -66,12 +66,17 @@ class MetricsAccumulator final : public sim::SampleObserver {
   MetricsOptions options_;
   std::int64_t n_ = 0, n_ss_ = 0, n_sat_ = 0, n_nonpos_ = 0;
   double usage_max_ = 0.0, usage_min_ = 0.0;
-  double sum_e2_ = 0.0, err_max_ = 0.0, f_min_ = 0.0, f_max_ = 0.0, f_max_ss_ = 0.0, sum_f2_ = 0.0,
-         tilt_max_ = 0.0;
+  double sum_e2_ = 0.0, err_max_ = 0.0, f_min_ = 0.0, f_max_ = 0.0, f_max_ss_ = 0.0, sum_f2_ = 0.0;
+  // max tilt = acos(min cos(phi) cos(theta)): acos is decreasing, so one acos at Finish().
+  double cos_tilt_min_ = 1.0;
   Eigen::Vector3d sum_e2_axis_ = Eigen::Vector3d::Zero(), dtilde_max_ = Eigen::Vector3d::Zero(),
                   tautilde_max_ = Eigen::Vector3d::Zero(), tau_max_ = Eigen::Vector3d::Zero(),
                   tau_max_ss_ = Eigen::Vector3d::Zero(), sum_tau2_ = Eigen::Vector3d::Zero();
-  std::vector<double> t_, eq_;  // attitude error history for the settling time
+  // Attitude error ||q - q_d||: its maximum, and for the settling time the first and last sample
+  // times, whether the last sample was outside the band and the time of the sample after the
+  // last one outside it (the settling time when the error stays inside from then on).
+  double eq_max_ = 0.0, t_first_ = 0.0, t_last_ = 0.0, t_after_out_ = 0.0;
+  bool any_out_ = false, last_out_ = false;
   std::vector<Eigen::Vector3d> steady_errors_;
 };
 

@@ -3,9 +3,11 @@
 #pragma once
 
 #include <cmath>
+#include <type_traits>
 
 #include <Eigen/Core>
 
+#include "common/trig.h"
 #include "model/airframe.h"
 
 namespace quadtune::model {
@@ -32,8 +34,14 @@ struct AngleTrigT {
     using std::sin;
     AngleTrigT a;
     for (int i = 0; i < 3; ++i) {
-      a.c[i] = cos(q[i]);
-      a.s[i] = sin(q[i]);
+      if constexpr (std::is_same_v<T, double>) {
+        const SinCosValue v = SinCos(q[i]);  // common/trig.h: within 1 ulp, no rounding-mode swap
+        a.c[i] = v.c;
+        a.s[i] = v.s;
+      } else {  // autodiff types (certify/suprema.cc)
+        a.c[i] = cos(q[i]);
+        a.s[i] = sin(q[i]);
+      }
     }
     return a;
   }

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/trig.h"
+
 namespace quadtune::scenario {
 
 Eigen::Vector3d Disturbance::Value(double t) const {
@@ -10,7 +12,7 @@ Eigen::Vector3d Disturbance::Value(double t) const {
   for (int i = 0; i < 3; ++i) {
     const SinusoidSignal& s = axes[i];
     double v = s.offset;
-    for (const auto& term : s.terms) v += term.amplitude * std::sin(term.omega * t + term.phase);
+    for (const auto& term : s.terms) v += term.amplitude * SinCos(term.omega * t + term.phase).s;
     d[i] = v;
   }
   for (const auto& step : steps) {
@@ -30,7 +32,7 @@ Eigen::Vector3d Disturbance::Derivative(double t) const {
   for (int i = 0; i < 3; ++i) {
     double v = 0.0;
     for (const auto& term : axes[i].terms) {
-      v += term.amplitude * term.omega * std::cos(term.omega * t + term.phase);
+      v += term.amplitude * term.omega * SinCos(term.omega * t + term.phase).c;
     }
     d[i] = v;
   }

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <vector>
 
+#include "common/trig.h"
+
 namespace quadtune::scenario {
 
 /// One term A sin(w t + phase).
@@ -27,7 +29,8 @@ struct SinusoidSignal {
     out[1] = out[2] = out[3] = 0.0;
     for (const auto& s : terms) {
       const double arg = s.omega * t + s.phase;
-      const double sn = std::sin(arg), cs = std::cos(arg);
+      const SinCosValue v = SinCos(arg);
+      const double sn = v.s, cs = v.c;
       const double a1 = s.amplitude * s.omega, a2 = a1 * s.omega, a3 = a2 * s.omega;
       out[0] += s.amplitude * sn;
       out[1] += a1 * cs;

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <string>
 
+#include "common/trig.h"
+
 namespace quadtune::sim {
 
 std::string_view ToString(LoopType loop) {
@@ -28,9 +30,9 @@ std::string_view ToString(SimulationStatus status) {
   return "unknown";
 }
 
-double Tilt(const Eigen::Vector3d& q) {
-  return std::acos(std::clamp(std::cos(q[0]) * std::cos(q[1]), -1.0, 1.0));
-}
+double CosTilt(const Eigen::Vector3d& q) { return SinCos(q[0]).c * SinCos(q[1]).c; }
+
+double Tilt(const Eigen::Vector3d& q) { return std::acos(std::clamp(CosTilt(q), -1.0, 1.0)); }
 
 namespace {
 
@@ -249,17 +251,23 @@ Verdict Dopri5(F&& f, double t0, double t1, State* x, State* f0, double* h,
   return {};
 }
 
+/// The stop conditions of a run, with the cosine of the tilt limit computed once.
+struct StopLimits {
+  double tilt = 0.0, cos_tilt = 1.0, position_error = 0.0;
+  explicit StopLimits(const SimulationOptions& o)
+      : tilt(o.tilt_limit), cos_tilt(std::cos(o.tilt_limit)),
+        position_error(o.position_error_limit) {}
+};
+
 /// Runs the checks that stop a run; `t` and plant state from `x`.
-Verdict CheckState(double t, const State& x, const Eigen::Vector3d& p_r,
-                   const SimulationOptions& o) {
+Verdict CheckState(double t, const State& x, const Eigen::Vector3d& p_r, const StopLimits& o) {
   if (!x.allFinite()) {
     return {SimulationStatus::kNonFinite, Fmt("non-finite state at t = %.6g s", t), t};
   }
   const Eigen::Vector3d q = x.segment<3>(6);
   // cos(tilt) = cos(phi) cos(theta); compared without acos on the hot path.
-  const double cos_limit = std::cos(o.tilt_limit);
-  if (std::cos(q[0]) * std::cos(q[1]) < cos_limit || std::abs(q[0]) > o.tilt_limit ||
-      std::abs(q[1]) > o.tilt_limit) {
+  if (CosTilt(q) < o.cos_tilt || std::abs(q[0]) > o.tilt ||
+      std::abs(q[1]) > o.tilt) {
     const double tilt = Tilt(q);
     return {SimulationStatus::kTiltLimit,
             Fmt("tilt %.2f deg (phi %.2f deg) exceeded the limit at t = %.6g s",
@@ -267,10 +275,10 @@ Verdict CheckState(double t, const State& x, const Eigen::Vector3d& p_r,
             t};
   }
   const double e = (x.segment<3>(0) - p_r).norm();
-  if (e > o.position_error_limit) {
+  if (e > o.position_error) {
     return {SimulationStatus::kPositionErrorLimit,
             Fmt("position error %.4g m exceeded the limit %.4g m at t = %.6g s", e,
-                o.position_error_limit, t),
+                o.position_error, t),
             t};
   }
   return {};
@@ -291,6 +299,7 @@ void Finish(const Verdict& v, double t, SimulationResult* res) {
 SimulationResult ContinuousRk4(const ClosedLoop& loop, const SimulationOptions& o,
                                SampleObserver* obs) {
   SimulationResult res;
+  const StopLimits limits(o);
   const double h = o.step;
   const std::int64_t steps = Ratio(o.duration, h);
   const std::int64_t per_sample = Ratio(o.sample_period, h);
@@ -303,7 +312,7 @@ SimulationResult ContinuousRk4(const ClosedLoop& loop, const SimulationOptions& 
   Exogenous e0 = loop.ExogenousAt(0.0);
   for (std::int64_t i = 0; i < steps; ++i) {
     const double t = static_cast<double>(i) * h;
-    if (Verdict v = CheckState(t, x, e0.r.p, o); v.stop()) {
+    if (Verdict v = CheckState(t, x, e0.r.p, limits); v.stop()) {
       Finish(v, t, &res);
       return res;
     }
@@ -331,7 +340,7 @@ SimulationResult ContinuousRk4(const ClosedLoop& loop, const SimulationOptions& 
     ++res.steps;
   }
   const double t_end = static_cast<double>(steps) * h;
-  Verdict v = CheckState(t_end, x, e0.r.p, o);
+  Verdict v = CheckState(t_end, x, e0.r.p, limits);
   if (!v.stop() && obs != nullptr && steps % per_sample == 0) {
     if (noisy && steps % per_noise == 0) noise = NoiseAt(loop.scenario().noise, steps / per_noise);
     loop.Derivative(e0, x, noise, &k1, &sample);
@@ -344,6 +353,7 @@ SimulationResult ContinuousRk4(const ClosedLoop& loop, const SimulationOptions& 
 SimulationResult ContinuousDopri5(const ClosedLoop& loop, const SimulationOptions& o,
                                   SampleObserver* obs) {
   SimulationResult res;
+  const StopLimits limits(o);
   const bool noisy = loop.scenario().noise.enabled();
   const double T = o.duration, ts = o.sample_period;
   const double eps_t = 1e-9 * std::min(ts, o.step);
@@ -368,7 +378,7 @@ SimulationResult ContinuousDopri5(const ClosedLoop& loop, const SimulationOption
     const double t0 = noisy ? static_cast<double>(s) * o.NoisePeriod() : 0.0;
     const double t1 = noisy ? std::min(T, static_cast<double>(s + 1) * o.NoisePeriod()) : T;
     const Exogenous e_start = exogenous(t0);
-    if (Verdict v = CheckState(t0, x, e_start.r.p, o); v.stop()) {
+    if (Verdict v = CheckState(t0, x, e_start.r.p, limits); v.stop()) {
       Finish(v, t0, &res);
       return res;
     }
@@ -379,7 +389,7 @@ SimulationResult ContinuousDopri5(const ClosedLoop& loop, const SimulationOption
     if (record) obs->OnSample(next_k++, sample);
     auto on_step = [&](const DenseStep& dense, const State& x_new) -> Verdict {
       const double t_new = dense.t0 + dense.h;
-      if (Verdict v = CheckState(t_new, x_new, exogenous(t_new).r.p, o); v.stop()) return v;
+      if (Verdict v = CheckState(t_new, x_new, exogenous(t_new).r.p, limits); v.stop()) return v;
       if (obs == nullptr) return {};
       // Samples strictly inside this step, and at its end unless that is the segment's end
       // (those are taken at the next segment's start, with its noise).
@@ -405,7 +415,7 @@ SimulationResult ContinuousDopri5(const ClosedLoop& loop, const SimulationOption
       return res;
     }
   }
-  Verdict v = CheckState(T, x, loop.scenario().reference.Sample(T).p, o);
+  Verdict v = CheckState(T, x, loop.scenario().reference.Sample(T).p, limits);
   if (!v.stop() && obs != nullptr && std::abs(sample_time(next_k) - T) <= eps_t) {
     // t = T lies in hold period floor(T / hold) (periods are [k hold, (k+1) hold)): number
     // `segments` when T is a multiple of the hold period, where the last segment's noise
@@ -425,6 +435,7 @@ SimulationResult ContinuousDopri5(const ClosedLoop& loop, const SimulationOption
 SimulationResult Sampled(const ClosedLoop& loop, const SimulationOptions& o,
                          SampleObserver* obs) {
   SimulationResult res;
+  const StopLimits limits(o);
   const double Tc = o.control_period;
   const std::int64_t periods = Ratio(o.duration, Tc);
   const std::int64_t per_sample = Ratio(o.sample_period, Tc);
@@ -444,7 +455,7 @@ SimulationResult Sampled(const ClosedLoop& loop, const SimulationOptions& o,
   for (std::int64_t k = 0; k < periods; ++k) {
     const double t = static_cast<double>(k) * Tc;
     const Exogenous e_k = loop.ExogenousAt(t);
-    if (Verdict v = CheckState(t, x, e_k.r.p, o); v.stop()) {
+    if (Verdict v = CheckState(t, x, e_k.r.p, limits); v.stop()) {
       Finish(v, t, &res);
       return res;
     }
@@ -478,7 +489,7 @@ SimulationResult Sampled(const ClosedLoop& loop, const SimulationOptions& o,
       ++res.rhs_evaluations;
       auto on_step = [&](const DenseStep& dense, const State& x_new) {
         const double t_new = dense.t0 + dense.h;
-        return CheckState(t_new, x_new, loop.scenario().reference.Sample(t_new).p, o);
+        return CheckState(t_new, x_new, loop.scenario().reference.Sample(t_new).p, limits);
       };
       Verdict v = Dopri5(plant, t, t + Tc, &x, &f0, &h, o, &res, on_step);
       if (v.stop()) {
@@ -492,7 +503,7 @@ SimulationResult Sampled(const ClosedLoop& loop, const SimulationOptions& o,
   }
   const double t_end = static_cast<double>(periods) * Tc;
   const Exogenous e_end = loop.ExogenousAt(t_end);
-  Verdict v = CheckState(t_end, x, e_end.r.p, o);
+  Verdict v = CheckState(t_end, x, e_end.r.p, limits);
   if (!v.stop() && obs != nullptr && periods % per_sample == 0) {
     const NoiseSample noise = noisy ? NoiseAt(loop.scenario().noise, periods) : NoiseSample{};
     loop.EvaluateController(e_end, x, noise, &u, &z_dot, &sample);

@@ -81,5 +81,7 @@ class SampleObserver {
 
 /// Tilt of the body z axis from the vertical, acos(cos phi cos theta) [rad].
 [[nodiscard]] double Tilt(const Eigen::Vector3d& q);
+/// cos(tilt) = cos phi cos theta (decreasing in the tilt: the largest tilt has the smallest).
+[[nodiscard]] double CosTilt(const Eigen::Vector3d& q);
 
 }  // namespace quadtune::sim
