@@ -134,14 +134,40 @@ constexpr double d1 = -12715105075.0 / 11282082432, d3 = 87487479700.0 / 3270041
                  d4 = -10690763975.0 / 1880347072, d5 = 701980252875.0 / 199316789632,
                  d6 = -1453857185.0 / 822651844, d7 = 69997945.0 / 29380423;
 
-/// Dense output of one accepted step: x(t0 + theta h).
-struct DenseStep {
+/// Dense output of one accepted step: x(t0 + theta h). Its coefficients are formed on the first
+/// call of At() (most steps of a coarse sample grid have no sample in them), from the stages the
+/// step left in place: valid until the integrator takes its next step.
+class DenseStep {
+ public:
   double t0 = 0.0, h = 0.0;
-  State r1, r2, r3, r4, r5;
-  [[nodiscard]] State At(double t) const {
-    const double th = (t - t0) / h, th1 = 1.0 - th;
-    return r1 + th * (r2 + th1 * (r3 + th * (r4 + th1 * r5)));
+  void Reset(double t_start, double step, const State& x_old, const State& x_new, const State& k1,
+             const State& k3, const State& k4, const State& k5, const State& k6,
+             const State& k7) {
+    t0 = t_start;
+    h = step;
+    x_old_ = &x_old, x_new_ = &x_new, k1_ = &k1, k3_ = &k3, k4_ = &k4, k5_ = &k5, k6_ = &k6;
+    k7_ = &k7;
+    formed_ = false;
   }
+  [[nodiscard]] State At(double t) {
+    if (!formed_) Form();
+    const double th = (t - t0) / h, th1 = 1.0 - th;
+    return r1_ + th * (r2_ + th1 * (r3_ + th * (r4_ + th1 * r5_)));
+  }
+
+ private:
+  void Form() {
+    r1_ = *x_old_;
+    r2_ = *x_new_ - *x_old_;
+    r3_ = h * *k1_ - r2_;
+    r4_ = r2_ - h * *k7_ - r3_;
+    r5_ = h * (d1 * *k1_ + d3 * *k3_ + d4 * *k4_ + d5 * *k5_ + d6 * *k6_ + d7 * *k7_);
+    formed_ = true;
+  }
+  const State *x_old_ = nullptr, *x_new_ = nullptr, *k1_ = nullptr, *k3_ = nullptr,
+              *k4_ = nullptr, *k5_ = nullptr, *k6_ = nullptr, *k7_ = nullptr;
+  bool formed_ = false;
+  State r1_, r2_, r3_, r4_, r5_;
 };
 
 /// Outcome of a callback or an integration: keep going, or stop with a status.
@@ -226,21 +252,15 @@ Verdict Dopri5(F&& f, double t0, double t1, State* x, State* f0, double* h,
     double factor = 0.9 * std::pow(std::max(e, 1e-10), -0.2);
     factor = std::clamp(factor, 0.2, 5.0);
     if (e <= 1.0) {
-      dense.t0 = t;
-      dense.h = hs;
-      dense.r1 = *x;
-      dense.r2 = x_new - *x;
-      dense.r3 = hs * k1 - dense.r2;
-      dense.r4 = dense.r2 - hs * k7 - dense.r3;
-      dense.r5 = hs * (d1 * k1 + d3 * k3 + d4 * k4 + d5 * k5 + d6 * k6 + d7 * k7);
-      *x = x_new;
-      k1 = k7;
+      dense.Reset(t, hs, *x, x_new, k1, k3, k4, k5, k6, k7);
       t = t_new;
       ++res->steps;
       if (last_rejected) factor = std::min(factor, 1.0);
       last_rejected = false;
       *h = hs * factor;
-      Verdict v = on_step(dense, *x);
+      const Verdict v = on_step(dense, x_new);
+      *x = x_new;  // after on_step: the dense output reads the step's start and stages
+      k1 = k7;
       if (v.stop()) return v;
     } else {
       ++res->rejected_steps;
@@ -374,6 +394,8 @@ SimulationResult ContinuousDopri5(const ClosedLoop& loop, const SimulationOption
   };
   control::ControlOutput u_sample;
   control::ControllerState z_dot_sample(loop.controller().state_size());
+  const bool states_only = obs != nullptr && !obs->needs_controller();
+  Sample state_sample;
   for (std::int64_t s = 0; s < segments; ++s) {
     const double t0 = noisy ? static_cast<double>(s) * o.NoisePeriod() : 0.0;
     const double t1 = noisy ? std::min(T, static_cast<double>(s + 1) * o.NoisePeriod()) : T;
@@ -387,7 +409,7 @@ SimulationResult ContinuousDopri5(const ClosedLoop& loop, const SimulationOption
     loop.Derivative(e_start, x, noise, &f0, record ? &sample : nullptr);
     ++res.rhs_evaluations;
     if (record) obs->OnSample(next_k++, sample);
-    auto on_step = [&](const DenseStep& dense, const State& x_new) -> Verdict {
+    auto on_step = [&](DenseStep& dense, const State& x_new) -> Verdict {
       const double t_new = dense.t0 + dense.h;
       if (Verdict v = CheckState(t_new, x_new, exogenous(t_new).r.p, limits); v.stop()) return v;
       if (obs == nullptr) return {};
@@ -397,9 +419,17 @@ SimulationResult ContinuousDopri5(const ClosedLoop& loop, const SimulationOption
         const double tk = sample_time(next_k);
         if (tk > t_new + eps_t || std::abs(tk - t1) <= eps_t) break;
         scratch = dense.At(tk);
+        if (states_only) {
+          // Its own Sample: u, s, d, tau_d stay at their defaults, never a previous sample's.
+          state_sample.t = tk;
+          state_sample.x = PlantPart(scratch);
+          state_sample.r = loop.scenario().reference.Sample(tk);
+          obs->OnSample(next_k++, state_sample);
+          continue;
+        }
         // A sample needs the controller only (command, signals), not the plant's derivative.
-        loop.EvaluateController(loop.ExogenousAt(tk), scratch, noise, &u_sample,
-                                &z_dot_sample, &sample);
+        loop.EvaluateController(loop.ExogenousAt(tk), scratch, noise, &u_sample, &z_dot_sample,
+                                &sample);
         ++res.rhs_evaluations;
         obs->OnSample(next_k++, sample);
       }
@@ -487,7 +517,7 @@ SimulationResult Sampled(const ClosedLoop& loop, const SimulationOptions& o,
     } else {
       plant(t, x, &f0);
       ++res.rhs_evaluations;
-      auto on_step = [&](const DenseStep& dense, const State& x_new) {
+      auto on_step = [&](DenseStep& dense, const State& x_new) {
         const double t_new = dense.t0 + dense.h;
         return CheckState(t_new, x_new, loop.scenario().reference.Sample(t_new).p, limits);
       };

@@ -72,6 +72,12 @@ class SampleObserver {
  public:
   virtual ~SampleObserver() = default;
   virtual void OnSample(std::int64_t k, const Sample& sample) = 0;
+  /// False for an observer that reads only `t`, `x` and `r` of a sample (a position RMSE, a
+  /// state trace). Where a sample would cost an extra controller evaluation (Dormand-Prince's
+  /// dense output between steps) Simulate() then skips it and leaves `u`, `s`, `d` and `tau_d`
+  /// of those samples at their defaults. Where the controller runs anyway (RK4, the sampled
+  /// loop, the ends of a hold period) samples stay complete.
+  [[nodiscard]] virtual bool needs_controller() const { return true; }
 };
 
 /// Runs the loop. `observer` may be null. Numerical trouble is a status, never an exception.

@@ -359,8 +359,10 @@ TuneSummary Tune(const ObjectiveFn& objective, const SearchSpace& space, const E
   const Evaluation initial_eval = initial.best();
   const int n_constraints = static_cast<int>(initial_eval.constraints.size());
   // Parallel over starts when there are several; otherwise the objective may use the threads.
+  // Dynamic: starts take unequal time (an adaptive step count per gain set, early stops), so a
+  // thread that is done takes the next start. Results do not depend on which thread runs which.
   const bool parallel_starts = starts > 1 && threads > 1;
-#pragma omp parallel for schedule(static, 1) num_threads(parallel_starts ? threads : 1)
+#pragma omp parallel for schedule(dynamic, 1) num_threads(parallel_starts ? threads : 1)
   for (int i = 0; i < starts; ++i) {
     StartResult& result = summary.starts[static_cast<std::size_t>(i)];
     result.seed = SplitSeed(options.seed, static_cast<std::uint64_t>(i));

@@ -92,6 +92,10 @@ def main():
         b = sim.get("BM_PaperDopri5/" + args)
         if b is not None:
             row("60 s paper run, Dormand-Prince " + label, b)
+    lfl = sim.get("BM_PaperDopri5PositionRmse")
+    if lfl is not None:
+        row("60 s paper run, Dormand-Prince rtol 1e-6, 1 ms grid, position RMSE only (SciPy's "
+            "work)", lfl)
     w("| 60 s paper run, naive C++ (std::vector, std::function), RK4 1 ms | %s | 240000 | %.8g | "
       "| 1.0 |" % (fmt_ms(naive), sim["BM_PaperRk4Naive"]["rmse_steady"]))
     sp = numpy_doc["solve_ivp_rk45_rtol1e-6"]
@@ -105,9 +109,12 @@ def main():
     w("")
     d61 = sim["BM_PaperDopri5/6/1"]["cpu_ms"]
     w("Ratios (same run): quadtune Dormand-Prince at SciPy's tolerances and grid is %.0f x faster "
-      "than solve_ivp (%s vs %s); the same RK4 1 ms integration is %.1f x faster than the naive "
-      "C++." % (sp_ms / d61, fmt_ms(d61), fmt_ms(sp_ms),
-                naive / sim["BM_PaperRk4/10"]["cpu_ms"]))
+      "than solve_ivp with every metric on the grid (%s vs %s)%s; the same RK4 1 ms integration "
+      "is %.1f x faster than the naive C++." % (
+          sp_ms / d61, fmt_ms(d61), fmt_ms(sp_ms),
+          (", %.0f x doing SciPy's work (position RMSE only, %s)"
+           % (sp_ms / lfl["cpu_ms"], fmt_ms(lfl["cpu_ms"]))) if lfl else "",
+          naive / sim["BM_PaperRk4/10"]["cpu_ms"]))
     if largest_ok:
         h, b = largest_ok
         w("Largest accurate RK4 step: %g ms, %s per 60 s run (%.0f x real time), %.0f x faster "
@@ -117,11 +124,11 @@ def main():
     w("|---|---|")
     w("| one objective evaluation (problems/ha_park_2022_tune.yaml, the paper's gains) | %s |"
       % fmt_ms(tune["BM_ObjectiveEvaluation"]["cpu_ms"]))
-    t1 = tune["BM_TuneThroughput/1/real_time"]["evaluations_per_s"]
-    t2 = tune["BM_TuneThroughput/2/real_time"]["evaluations_per_s"]
-    w("| Tune(), 1 thread | %.1f evaluations/s |" % t1)
-    w("| Tune(), 2 threads | %.1f evaluations/s |" % t2)
-    w("| speed-up 1 -> 2 threads | %.2f (parallel efficiency %.0f%%) |" % (t2 / t1, 50 * t2 / t1))
+    for starts in (2, 4):
+        t1 = tune["BM_TuneThroughput/1/%d/real_time" % starts]["evaluations_per_s"]
+        t2 = tune["BM_TuneThroughput/2/%d/real_time" % starts]["evaluations_per_s"]
+        w("| Tune(), %d starts, 1 / 2 threads | %.1f / %.1f evaluations/s: speed-up %.2f, "
+          "parallel efficiency %.0f%% |" % (starts, t1, t2, t2 / t1, 50 * t2 / t1))
     cert = tune.get("BM_SetSampledCertificate/iterations:1/real_time")
     if cert:
         w("| one set-sampled certificate (problems/hover_450_certified.yaml) | %s (%s) |"

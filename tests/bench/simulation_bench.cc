@@ -4,8 +4,12 @@
 // speed are read side by side.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
+#include <cstdint>
+
 #include "control/dob_dsc_controller.h"
 #include "cost/run.h"
+#include "sim/simulate.h"
 #include "naive_closed_loop.h"
 #include "test_utils/paper_problem.h"
 
@@ -88,6 +92,51 @@ BENCHMARK(BM_PaperDopri5)
     ->Args({8, 10})
     ->Args({8, 1})  // the converged steady RMSE on the 1 ms grid (the table's reference)
     ->Unit(benchmark::kMillisecond);
+
+// Like for like with tests/bench/numpy_paper.py's solve_ivp run: the same integration (rtol
+// 1e-6, atol 1e-8, 1 ms grid) and the same output, the steady RMSE of the interpolated
+// positions. The observer needs the plant state only, so samples between steps cost a dense
+// interpolation and a reference evaluation, not a controller evaluation (as in SciPy).
+class PositionRmse final : public sim::SampleObserver {
+ public:
+  void OnSample(std::int64_t /*k*/, const sim::Sample& s) override {
+    if (s.t < 20.0 - 1e-9) return;
+    sum_e2_ += (s.x.p - s.r.p).squaredNorm();
+    ++n_;
+  }
+  [[nodiscard]] bool needs_controller() const override { return false; }
+  [[nodiscard]] double rmse() const { return std::sqrt(sum_e2_ / static_cast<double>(n_)); }
+
+ private:
+  double sum_e2_ = 0.0;
+  std::int64_t n_ = 0;
+};
+
+void BM_PaperDopri5PositionRmse(benchmark::State& state) {
+  const model::Airframe airframe = testing::PaperAirframe();
+  const scenario::Scenario scenario = testing::PaperScenario();
+  const control::DobDscController controller(control::DobDscGains::HaPark2022(), airframe);
+  const sim::ClosedLoop loop(airframe, controller, scenario);
+  sim::SimulationOptions o;
+  o.duration = 60.0;
+  o.integrator = sim::IntegratorType::kDopri5;
+  o.rtol = 1e-6;
+  o.atol = 1e-8;
+  o.sample_period = 1e-3;
+  sim::SimulationResult res;
+  double rmse = 0.0;
+  for (auto _ : state) {
+    PositionRmse obs;
+    res = sim::Simulate(loop, o, &obs);
+    rmse = obs.rmse();
+    benchmark::ClobberMemory();
+  }
+  state.counters["steps"] = static_cast<double>(res.steps);
+  state.counters["rhs"] = static_cast<double>(res.rhs_evaluations);
+  state.counters["rmse_steady"] = rmse;
+  state.counters["completed"] = res.ok() ? 1.0 : 0.0;
+}
+BENCHMARK(BM_PaperDopri5PositionRmse)->Unit(benchmark::kMillisecond);
 
 // The same 60 s simulation written the direct way (naive_closed_loop.h), RK4 at 1 ms: the
 // plain reference point for the speed-up ratios of the README.

@@ -89,7 +89,7 @@ void BM_TuneThroughput(benchmark::State& state) {
   const tune::ObjectiveFn fn = tune::MakeProblemObjective(objective, p.controller, space);
   tune::TunerOptions o = p.tuning.tuner;
   o.threads = static_cast<int>(state.range(0));
-  o.starts = 2;
+  o.starts = static_cast<int>(state.range(1));
   o.stages = {{"GN_CRS2_LM", 40}, {"LN_BOBYQA", 20}};
   int evaluations = 0;
   for (auto _ : state) {
@@ -100,7 +100,15 @@ void BM_TuneThroughput(benchmark::State& state) {
   state.counters["evaluations_per_s"] =
       benchmark::Counter(evaluations, benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_TuneThroughput)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+// {threads, starts}: the problem's 2 starts (one per thread: the slower start sets the time),
+// and 4 starts (a thread that finishes early takes the next one).
+BENCHMARK(BM_TuneThroughput)
+    ->Args({1, 2})
+    ->Args({2, 2})
+    ->Args({1, 4})
+    ->Args({2, 4})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 /// One objective evaluation of Variant(scenarios, horizon): args {scenarios, horizon [s],
 /// parallel}. With parallel = 1 the scenarios of the evaluation run on all cores (OpenMP).

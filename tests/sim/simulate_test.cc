@@ -206,6 +206,58 @@ INSTANTIATE_TEST_SUITE_P(Loops,
                                   "e4s" + (p.param.noise ? "_noisy" : "");
                          });
 
+// --- Observers that need the plant state only ---------------------------------------------------
+
+/// Records t, x and r of every sample; `states_only` says whether it needs the controller.
+class StateRecorder final : public SampleObserver {
+ public:
+  explicit StateRecorder(bool states_only) : states_only_(states_only) {}
+  void OnSample(std::int64_t /*k*/, const Sample& s) override { samples_.push_back(s); }
+  [[nodiscard]] bool needs_controller() const override { return !states_only_; }
+  bool states_only_;
+  std::vector<Sample> samples_;
+};
+
+class StatesOnlyTest : public ::testing::TestWithParam<LoopCase> {};
+
+TEST_P(StatesOnlyTest, SamplesCarryTheSameStatesAndReferenceAsCompleteOnes) {
+  // Skipping the controller at a sample must not change the run: same t, x, r bit for bit, same
+  // steps. Dormand-Prince on a 1 ms grid (steps of several ms) saves one controller evaluation
+  // per sample between steps; the other loops evaluate it anyway and keep samples complete.
+  const model::Airframe a = quadtune::testing::PaperAirframe();
+  const control::DobDscController c(control::DobDscGains::HaPark2022(), a);
+  const scenario::Scenario s = quadtune::testing::PaperScenario();
+  const ClosedLoop loop(a, c, s);
+  const SimulationOptions o = Options(GetParam().loop, GetParam().integrator, 3.0);
+  StateRecorder full(false), states(true);
+  const SimulationResult r_full = Simulate(loop, o, &full);
+  const SimulationResult r_states = Simulate(loop, o, &states);
+  ASSERT_TRUE(r_full.ok()) << r_full.message;
+  ASSERT_TRUE(r_states.ok()) << r_states.message;
+  EXPECT_EQ(r_states.steps, r_full.steps);
+  ASSERT_EQ(states.samples_.size(), full.samples_.size());
+  int skipped = 0;
+  for (std::size_t i = 0; i < full.samples_.size(); ++i) {
+    const Sample &f = full.samples_[i], &st = states.samples_[i];
+    ASSERT_EQ(st.t, f.t) << i;
+    ASSERT_TRUE(st.x == f.x) << "sample " << i;
+    ASSERT_TRUE(st.r.p == f.r.p && st.r.v == f.r.v && st.r.a == f.r.a) << "sample " << i;
+    if (st.u.F == 0.0) ++skipped;  // the controller was not run (F > 0 throughout this run)
+    else ASSERT_EQ(st.u.F, f.u.F) << i;
+  }
+  const bool dense = GetParam().loop == LoopType::kContinuous &&
+                     GetParam().integrator == IntegratorType::kDopri5;
+  if (dense) {
+    EXPECT_GT(skipped, 0);
+    EXPECT_EQ(r_full.rhs_evaluations - r_states.rhs_evaluations, skipped);
+  } else {
+    EXPECT_EQ(skipped, 0);
+    EXPECT_EQ(r_states.rhs_evaluations, r_full.rhs_evaluations);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Loops, StatesOnlyTest, ::testing::ValuesIn(kLoops), LoopName);
+
 // --- Stop statuses -----------------------------------------------------------------------------
 
 class StatusTest : public ::testing::TestWithParam<LoopCase> {};
