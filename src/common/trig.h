@@ -8,8 +8,8 @@
 // What this is: fdlibm's algorithm [fdlibm, e_rem_pio2.c medium case, k_sin.c, k_cos.c; also in
 // FreeBSD msun, musl, V8]: Cody-Waite reduction by pi/2 in three parts (each exact in a product
 // with the quadrant number), then the degree-13/14 minimax kernels on [-pi/4, pi/4]. Error below
-// 1 ulp, the same bound as glibc's; tests/common/trig_test.cc checks <= 1 ulp against glibc over
-// 6 million arguments, including the hard ones next to multiples of pi/2.
+// 1 ulp, the same bound as glibc's; tests/common/trig_test.cc checks <= 1 ulp against long double
+// over 4 million arguments, and next to multiples of pi/2 where the reduction cancels.
 //
 // What it is not: arguments with |x| >= 2^19 pi/2 (about 8.2e5) go to std::sin / std::cos, which
 // have the Payne-Hanek reduction such arguments need. So do NaN and Inf.

@@ -47,7 +47,9 @@ void CheckRange(double half_width, int count, std::uint64_t seed) {
   EXPECT_LE(worst_cos, kMaxUlps) << "cos, |x| <= " << half_width << ", at x = " << at_cos;
 }
 
-TEST(TrigTest, WithinOneUlpInsideTheKernelInterval) { CheckRange(std::numbers::pi / 4, 1'000'000, 1); }
+TEST(TrigTest, WithinOneUlpInsideTheKernelInterval) {
+  CheckRange(std::numbers::pi / 4, 1'000'000, 1);
+}
 TEST(TrigTest, WithinOneUlpForEulerAngles) { CheckRange(4.0, 1'000'000, 2); }
 // omega t of the scenarios: up to 8 pi rad/s over 10^3 s, and the edge of the reduction.
 TEST(TrigTest, WithinOneUlpForSinusoidArguments) { CheckRange(3.0e4, 1'000'000, 3); }
