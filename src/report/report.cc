@@ -384,7 +384,7 @@ struct Builder {
     } else {
       f.push_back({{"Theorem 1", Mark::kInfo,
                     "not checked: run quadtune verify " + (fs::path(run.dir) / "problem.yaml").string() +
-                        " --out " + run.dir + " and report again"},
+                        " --out " + run.dir + ", then quadtune report " + run.dir},
                    ""});
     }
     // Tuning.

@@ -196,6 +196,20 @@ TEST(ReportBuildTest, CertificateForOtherGainsIsFlagged) {
   EXPECT_EQ(r.verdict.find("Yes"), std::string::npos) << r.verdict;
 }
 
+TEST(ReportBuildTest, WithoutCertificateTheFindingSaysHowToCheckTheorem1) {
+  // The finding names both commands, with the run's own paths, so it can be pasted as it is.
+  TempDir tmp;
+  fs::copy_file(SourceDir() / "problems" / "smoke.yaml", tmp / "problem.yaml");
+  ReportContext ctx;
+  ctx.simulate_traces = false;
+  const BuiltReport r = BuildReport(tmp.path().string(), ctx);
+  const std::string dir = tmp.path().string();
+  const std::string expected = "not checked: run quadtune verify " +
+                               (tmp.path() / "problem.yaml").string() + " --out " + dir +
+                               ", then quadtune report " + dir;
+  EXPECT_NE(r.markdown.find(expected), std::string::npos) << r.markdown;
+}
+
 TEST(ReportBuildTest, CertificateAloneMakesAReport) {
   TempDir tmp;
   WriteText(tmp / "certificate.json", Certificate("not_certified").dump(2));
