@@ -127,8 +127,11 @@ def main():
     for starts in (2, 4):
         t1 = tune["BM_TuneThroughput/1/%d/real_time" % starts]["evaluations_per_s"]
         t2 = tune["BM_TuneThroughput/2/%d/real_time" % starts]["evaluations_per_s"]
+        u2 = tune["BM_TuneThroughput/2/%d/real_time" % starts].get("thread_utilization")
         w("| Tune(), %d starts, 1 / 2 threads | %.1f / %.1f evaluations/s: speed-up %.2f, "
-          "parallel efficiency %.0f%% |" % (starts, t1, t2, t2 / t1, 50 * t2 / t1))
+          "parallel efficiency %.0f%%%s |" % (
+              starts, t1, t2, t2 / t1, 50 * t2 / t1,
+              "; thread utilization on 2 threads %.0f%%" % (100 * u2) if u2 is not None else ""))
     cert = tune.get("BM_SetSampledCertificate/iterations:1/real_time")
     if cert:
         w("| one set-sampled certificate (problems/hover_450_certified.yaml) | %s (%s) |"

@@ -5,7 +5,9 @@
 // run (LN_BOBYQA to xtol_rel 1e-3) against the number of tuned gains.
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <cstdlib>
+#include <ctime>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -92,13 +94,22 @@ void BM_TuneThroughput(benchmark::State& state) {
   o.starts = static_cast<int>(state.range(1));
   o.stages = {{"GN_CRS2_LM", 40}, {"LN_BOBYQA", 20}};
   int evaluations = 0;
+  // Busy share of the threads: CPU time of the process (all threads) over threads x wall time.
+  // Below 1 when a thread waits (for the slower start, or the serial initial evaluation); it
+  // does not move with the VM's speed, which the evaluations/s of separate runs do.
+  const std::clock_t cpu0 = std::clock();
+  const auto wall0 = std::chrono::steady_clock::now();
   for (auto _ : state) {
     const tune::TuneSummary s =
         tune::Tune(fn, space, space.Extract(p.controller), o, nullptr, nullptr, nullptr);
     evaluations += s.evaluations;
   }
+  const double cpu_s = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   state.counters["evaluations_per_s"] =
       benchmark::Counter(evaluations, benchmark::Counter::kIsRate);
+  state.counters["thread_utilization"] = cpu_s / (static_cast<double>(o.threads) * wall_s);
 }
 // {threads, starts}: the problem's 2 starts (one per thread: the slower start sets the time),
 // and 4 starts (a thread that finishes early takes the next one).
