@@ -35,7 +35,8 @@ void MetricsAccumulator::OnSample(std::int64_t /*k*/, const sim::Sample& s) {
   if (F <= 0.0) ++n_nonpos_;
   if (F <= 0.0 || rc.saturated()) ++n_sat_;
   Eigen::Vector3d eq = s.x.q - s.s.q_d;
-  eq[2] = std::remainder(eq[2], 2.0 * std::numbers::pi);  // yaw error wrapped to (-pi, pi]
+  // Yaw error wrapped to [-pi, pi]; remainder() returns |x| <= pi unchanged, so skip the call.
+  if (std::abs(eq[2]) > std::numbers::pi) eq[2] = std::remainder(eq[2], 2.0 * std::numbers::pi);
   const double eq_norm = eq.norm();
   if (n_ == 0) {
     t_first_ = s.t;
