@@ -17,7 +17,8 @@ cd "$(dirname "${BASH_SOURCE[0]}")"
 
 PACKAGES=(cmake g++ make pkg-config libeigen3-dev libnlopt-cxx-dev libceres-dev libyaml-cpp-dev
           libcli11-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox
-          chromium clang libclang-rt-14-dev libomp-dev llvm-14)
+          chromium clang libclang-rt-14-dev libomp-dev llvm-14 libmpfr-dev)
+# libmpfr-dev: correctly rounded sin, cos, atan for interval evidence (src/certify/interval.cc).
 # clang, libclang-rt-14-dev (libFuzzer and the clang sanitizer runtimes), libomp-dev (clang's
 # OpenMP) and llvm-14 (llvm-symbolizer, for symbolised fuzzer reports): the fuzz preset only.
 

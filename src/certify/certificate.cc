@@ -80,7 +80,78 @@ ordered_json SupremumJson(const Supremum& s, bool unbounded) {
   return j;
 }
 
+ordered_json RangeJson(const ValueRange& r) {
+  ordered_json a = ordered_json::array();
+  a.push_back(Num(r.lo));
+  a.push_back(Num(r.hi));
+  return a;
+}
+
+ordered_json ExoJson(const std::array<ValueRange, kExoDims>& exo) {
+  ordered_json j;
+  for (int i = 0; i < kExoDims; ++i) {
+    j[ExoNames()[static_cast<std::size_t>(i)]] = RangeJson(exo[static_cast<std::size_t>(i)]);
+  }
+  return j;
+}
+
+ordered_json RegionJson(const CertifiedRegion& r) {
+  ordered_json j;
+  j["mu_2"] = Num(r.mu_2);
+  j["e_p_box"] = Vec(r.e_p_box);
+  j["values"] = ExoJson(r.exo);
+  j["plant"] = "the paper's plant (1)-(2) with the controller's model (mass_scale 1)";
+  ordered_json sc = ordered_json::array();
+  for (const ScenarioSpan& s : r.scenarios) {
+    ordered_json e;
+    e["name"] = s.name;
+    e["V_T0"] = Num(s.V_T0);
+    e["e_p0_abs"] = Vec(s.e_p0_abs);
+    e["mass_scale"] = Num(s.mass_scale);
+    e["values"] = ExoJson(s.exo);
+    sc.push_back(e);
+  }
+  j["scenarios"] = sc;
+  j["in_words"] = r.Describe();
+  return j;
+}
+
 }  // namespace
+
+std::string StrengthOf(const std::string& verdict, Evidence evidence) {
+  if (verdict != "certified") return "none";
+  switch (evidence) {
+    case Evidence::kInterval: return "proved";
+    case Evidence::kSetSampled: return "sampled";
+    case Evidence::kTrajectory: return "trajectory";
+  }
+  return "none";
+}
+
+std::string StatementOf(const Certificate& c) {
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "V_T(t) <= max(V_T(0), mu_2) for all t and V_T is ultimately below mu_0 = %.6g, "
+                "so ||p - p_r|| is ultimately below %.6g m, ",
+                c.theorem.mu_0, c.theorem.position_bound);
+  const std::string what = buf;
+  const std::string region = "for " + c.region.Describe();
+  if (c.strength == "proved") {
+    return "PROVED (interval evidence: every supremum is a rigorous upper bound over the "
+           "region): " + what + region;
+  }
+  if (c.strength == "sampled") {
+    return "CERTIFIED ON SAMPLED EVIDENCE, NOT PROVED (the suprema are sampled lower estimates "
+           "raised by a 5% safety margin; a point of the region may still exceed them): " +
+           what + region;
+  }
+  if (c.strength == "trajectory") {
+    return "CERTIFIED ON TRAJECTORY EVIDENCE ONLY (the suprema are the largest values along "
+           "the simulated runs; states the runs did not visit are not covered): " + what +
+           region;
+  }
+  return "nothing is claimed: the verdict is " + c.verdict;
+}
 
 std::string CertificateJson(const Certificate& c) {
   ordered_json j;
@@ -90,6 +161,12 @@ std::string CertificateJson(const Certificate& c) {
   j["problem"] = c.problem;
   j["version"] = c.version;
   j["explanation"] = c.explanation;
+  ordered_json claim;
+  claim["strength"] = c.strength;
+  claim["statement"] = c.statement;
+  claim["undecided"] = c.undecided;
+  j["claim"] = claim;
+  j["region"] = RegionJson(c.region);
   ordered_json conds = ordered_json::array();
   for (const Condition& k : c.theorem.conditions) {
     ordered_json e;
@@ -109,6 +186,37 @@ std::string CertificateJson(const Certificate& c) {
   k["beta_2"] = SupremumJson(c.suprema.beta_2, c.suprema_unbounded);
   k["psi_max"] = SupremumJson(c.suprema.psi_max, c.suprema_unbounded);
   k["y_max"] = SupremumJson(c.suprema.y_max, c.suprema_unbounded);
+  // The value the algebra uses; with sampled evidence, the estimate times (1 + margin).
+  const std::pair<const char*, double> used[] = {{"beta_1", c.constants.beta_1},
+                                                 {"beta_2", c.constants.beta_2},
+                                                 {"psi_max", c.constants.psi_max},
+                                                 {"y_max", c.constants.y_max}};
+  const EnclosedSupremum* enc[] = {&c.enclosure.beta_1, &c.enclosure.beta_2,
+                                   &c.enclosure.psi_max, &c.enclosure.y_max};
+  for (int i = 0; i < 4; ++i) {
+    ordered_json& e = k[used[i].first];
+    e["estimate"] = e["value"];
+    e["value"] = Num(used[i].second);
+    e["safety_margin"] = Num(c.sampled_margin);
+    if (c.has_enclosure) {
+      e["lower"] = Num(enc[i]->lower);
+      e["upper"] = Num(enc[i]->upper);
+      e["note"] = "value = upper, a rigorous bound over the region; lower is attained";
+    }
+  }
+  if (c.evidence == Evidence::kSetSampled) {
+    k["safety_margin"] = {
+        {"value", Num(c.sampled_margin)},
+        {"why", "sampled suprema are lower estimates; an audit found random + local "
+                "maximisation at about 99.5% of the true values, and 5% is ten times that "
+                "shortfall; the certificate is still only 'sampled', never 'proved'"}};
+  }
+  if (c.has_enclosure) {
+    k["enclosure"] = {{"boxes", c.enclosure.boxes},
+                      {"pruned", c.enclosure.pruned},
+                      {"unbounded_boxes", c.enclosure.unbounded_boxes},
+                      {"converged", c.enclosure.converged}};
+  }
   ordered_json eps;
   eps["value"] = Num(c.constants.eps);
   eps["evidence"] = "optimised";
@@ -195,6 +303,7 @@ std::string VerdictSummary(const Certificate& c) {
                 c.constants.beta_2, c.constants.psi_max, c.constants.y_max,
                 c.suprema.beta_1.evidence.c_str());
   std::string s = buf;
+  s += "  claim: " + c.statement + "\n";
   s += "  " + c.explanation + "\n";
   std::snprintf(buf, sizeof buf, "  refutation: %zu runs, max V_T = %.6g, %zu violations%s\n",
                 c.runs.size(), c.max_V_T, c.violations.size(),
@@ -318,7 +427,11 @@ CheckResult CheckCertificateJson(const std::string& text) {
   if (!violations.is_array()) Malformed("refutation.violations", "expected a list");
   Get(ref, "refutation.", "runs");
   Get(ref, "refutation.", "max_V_T");
-  Get(j, "", "evidence");
+  const json& evidence_j = Get(j, "", "evidence");
+  if (!evidence_j.is_string() || !ParseEvidence(evidence_j.get<std::string>())) {
+    Malformed("evidence", "expected \"trajectory\", \"set-sampled\" or \"interval\"");
+  }
+  const Evidence evidence = *ParseEvidence(evidence_j.get<std::string>());
   Get(j, "", "problem");
   Get(j, "", "version");
 
@@ -327,6 +440,71 @@ CheckResult CheckCertificateJson(const std::string& text) {
   auto mismatch = [&](const std::string& key, const std::string& rec, const std::string& com) {
     res.mismatches.push_back(key + ": recorded " + rec + ", recomputed " + com);
   };
+  // The sampled margin: with set-sampled evidence each supremum the algebra uses must be its
+  // estimate raised by at least kSampledSupremumMargin.
+  const char* sup_names[] = {"beta_1", "beta_2", "psi_max", "y_max"};
+  const double used[] = {c.beta_1, c.beta_2, c.psi_max, c.y_max};
+  double lower_ends[4] = {0.0, 0.0, 0.0, 1.0};
+  for (int i = 0; i < 4; ++i) {
+    const json& e = Get(k, "constants.", sup_names[i]);
+    const std::string key = std::string("constants.") + sup_names[i];
+    if (evidence == Evidence::kSetSampled) {
+      const double est = Number(Get(e, key + ".", "estimate"), key + ".estimate", kInf);
+      const double need = i == 3 ? std::max(1.0, est * (1.0 + kSampledSupremumMargin))
+                                 : est * (1.0 + kSampledSupremumMargin);
+      if (!(used[i] >= need * (1.0 - kAlgebraRelTol)) && std::isfinite(used[i])) {
+        mismatch(key + ".value", Show(used[i]),
+                 "at least " + Show(need) + " (estimate x (1 + sampled safety margin))");
+      }
+    }
+    if (evidence == Evidence::kInterval && e.contains("lower")) {
+      lower_ends[i] = Number(e.at("lower"), key + ".lower", kInf);
+      const double upper = Number(Get(e, key + ".", "upper"), key + ".upper", kInf);
+      if (!(lower_ends[i] <= upper) && std::isfinite(upper)) {
+        mismatch(key + ".lower", Show(lower_ends[i]), "at most upper = " + Show(upper));
+      }
+      if (!Same(upper, used[i]) && !(i == 3 && used[i] == 1.0 && upper <= 1.0)) {
+        mismatch(key + ".value", Show(used[i]), "upper = " + Show(upper));
+      }
+    }
+  }
+  // The region: every recorded scenario must lie in it, at the certificate's mu_2.
+  const json& region_j = Get(j, "", "region");
+  CertifiedRegion region;
+  region.mu_2 = Number(Get(region_j, "region.", "mu_2"), "region.mu_2", nan);
+  if (!Same(region.mu_2, c.mu_2)) mismatch("region.mu_2", Show(region.mu_2), Show(c.mu_2));
+  region.e_p_box = Vector<3>(Get(region_j, "region.", "e_p_box"), "region.e_p_box");
+  auto read_exo = [&](const json& vj, const std::string& key,
+                      std::array<ValueRange, kExoDims>* out) {
+    for (int i = 0; i < kExoDims; ++i) {
+      const std::string& name = ExoNames()[static_cast<std::size_t>(i)];
+      const Eigen::Vector2d r = Vector<2>(Get(vj, key + ".", name.c_str()), key + "." + name);
+      (*out)[static_cast<std::size_t>(i)] = {r[0], r[1]};
+    }
+  };
+  read_exo(Get(region_j, "region.", "values"), "region.values", &region.exo);
+  const json& spans = Get(region_j, "region.", "scenarios");
+  if (!spans.is_array() || spans.empty()) Malformed("region.scenarios", "expected a non-empty list");
+  for (std::size_t i = 0; i < spans.size(); ++i) {
+    const std::string p = "region.scenarios[" + std::to_string(i) + "]";
+    ScenarioSpan s;
+    const json& name = Get(spans[i], p + ".", "name");
+    if (!name.is_string()) Malformed(p + ".name", "expected a string");
+    s.name = name.get<std::string>();
+    s.V_T0 = Number(Get(spans[i], p + ".", "V_T0"), p + ".V_T0", nan);
+    s.e_p0_abs = Vector<3>(Get(spans[i], p + ".", "e_p0_abs"), p + ".e_p0_abs");
+    s.mass_scale = Number(Get(spans[i], p + ".", "mass_scale"), p + ".mass_scale", nan);
+    read_exo(Get(spans[i], p + ".", "values"), p + ".values", &s.exo);
+    if (s.V_T0 > V_T0 * (1.0 + kAlgebraRelTol)) {
+      mismatch(p + ".V_T0", Show(s.V_T0), "at most V_T0 = " + Show(V_T0));
+    }
+    region.scenarios.push_back(std::move(s));
+  }
+  const std::vector<std::string> outside = region.Outside();
+  const bool certified_claim = verdict_j.get<std::string>() == "certified";
+  if (certified_claim) {
+    for (const std::string& o : outside) res.mismatches.push_back("region: " + o);
+  }
   auto number = [&](const std::string& key, const json& rec_j, double recomputed) {
     const double rec = Number(rec_j, key, nan);
     if (!Same(rec, recomputed)) mismatch(key, Show(rec), Show(recomputed));
@@ -364,9 +542,26 @@ CheckResult CheckCertificateJson(const std::string& text) {
   };
   text_key("binding_condition", t.binding_condition);
   text_key("dominant_c1_term", t.dominant_c1_term);
-  const std::string verdict = t.all_hold ? (violations.empty() ? "certified" : "unknown")
-                                         : "not_certified";
+  std::string verdict = t.all_hold ? (violations.empty() ? "certified" : "unknown")
+                                   : "not_certified";
+  if (!t.all_hold && evidence == Evidence::kInterval) {
+    // Undecided: the attained lower ends would satisfy the conditions.
+    TheoremConstants lower = c;
+    lower.beta_1 = lower_ends[0];
+    lower.beta_2 = lower_ends[1];
+    lower.psi_max = lower_ends[2];
+    lower.y_max = std::max(1.0, lower_ends[3]);
+    const double eps = OptimalEps(mode, gains, lower);
+    if (std::isfinite(eps)) lower.eps = eps;
+    if (EvaluateTheorem(mode, gains, lower, V_T0).all_hold) verdict = "unknown";
+  }
   text_key("verdict", verdict);
+  const json& claim = Get(j, "", "claim");
+  const json& strength = Get(claim, "claim.", "strength");
+  if (!strength.is_string()) Malformed("claim.strength", "expected a string");
+  if (strength.get<std::string>() != StrengthOf(verdict, evidence)) {
+    mismatch("claim.strength", strength.get<std::string>(), StrengthOf(verdict, evidence));
+  }
   res.consistent = res.mismatches.empty();
   res.verdict = verdict;
   return res;

@@ -7,12 +7,22 @@
 #include <vector>
 
 #include "certify/bounds.h"
+#include "certify/enclosure.h"
+#include "certify/region.h"
 #include "certify/options.h"
 #include "certify/suprema.h"
 #include "certify/theorem.h"
 #include "control/dob_dsc_controller.h"
 
 namespace quadtune::certify {
+
+/// Set-sampled suprema are lower estimates: a sampled certificate uses them inflated by this
+/// relative margin in every supremum-dependent condition (Gamma1*, Gamma2*, mu0 < mu2). An
+/// audit of the certified hover problem found random sampling alone at 84-87% of the true
+/// beta_1 and beta_2 and random + local maximisation at about 99.5%; 5% is ten times that
+/// shortfall, and a margin a real supremum can still beat on an unlucky problem, which is why
+/// such a certificate says "sampled", never "proved".
+inline constexpr double kSampledSupremumMargin = 0.05;
 
 /// One mu_2 the search evaluated.
 struct Mu2Trial {
@@ -42,10 +52,30 @@ struct Certificate {
   std::vector<std::string> violations;
   std::vector<std::string> notes;
   std::string explanation;         ///< Plain words: why, and what would change it.
+  /// The set the claim is about (at the certificate's mu_2).
+  CertifiedRegion region;
+  /// Relative safety margin applied to the sampled suprema before the algebra (set-sampled
+  /// evidence; 0 otherwise): constants = estimate * (1 + margin).
+  double sampled_margin = 0.0;
+  bool has_enclosure = false;      ///< Interval evidence: `enclosure` holds its bounds.
+  /// Interval evidence only: the upper ends fail a condition that the attained lower ends meet
+  /// (verdict "unknown": the enclosure could not decide within its budget).
+  bool undecided = false;
+  EnclosureResult enclosure;
+  /// What the verdict proves: "proved" (interval evidence, certified), "sampled" (certified on
+  /// set-sampled evidence: a lower estimate with a margin, not a proof), "trajectory"
+  /// (certified on the runs only), "none" (not certified or refuted).
+  std::string strength = "none";
+  std::string statement;           ///< The claim in words, with its region.
   control::DobDscGains gains;
   std::string problem;
   std::string version;
 };
+
+/// "proved" | "sampled" | "trajectory" for a certified verdict on that evidence, else "none".
+[[nodiscard]] std::string StrengthOf(const std::string& verdict, Evidence evidence);
+/// The claim in words: what holds, on what evidence, for which region.
+[[nodiscard]] std::string StatementOf(const Certificate& c);
 
 /// certificate.json (stable keys: verdict, mode, evidence, conditions, constants, c0, c1, mu_0,
 /// position_bound, binding_condition, dominant_c1_term, V_T0, refutation, gains, problem,

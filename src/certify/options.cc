@@ -7,7 +7,12 @@ namespace quadtune::certify {
 std::string_view ToString(Mode mode) { return mode == Mode::kStrict ? "strict" : "paper"; }
 
 std::string_view ToString(Evidence evidence) {
-  return evidence == Evidence::kTrajectory ? "trajectory" : "set-sampled";
+  switch (evidence) {
+    case Evidence::kTrajectory: return "trajectory";
+    case Evidence::kSetSampled: return "set-sampled";
+    case Evidence::kInterval: return "interval";
+  }
+  return "set-sampled";
 }
 
 std::optional<Mode> ParseMode(std::string_view s) {
@@ -19,6 +24,7 @@ std::optional<Mode> ParseMode(std::string_view s) {
 std::optional<Evidence> ParseEvidence(std::string_view s) {
   if (s == "trajectory") return Evidence::kTrajectory;
   if (s == "set-sampled") return Evidence::kSetSampled;
+  if (s == "interval") return Evidence::kInterval;
   return std::nullopt;
 }
 
@@ -36,6 +42,10 @@ std::vector<ValidationError> CertifyOptions::Validate(const std::string& prefix)
   if (samples < 1) bad("samples", "expected an integer >= 1");
   if (local_starts < 0) bad("local_starts", "expected an integer >= 0");
   if (local_evaluations < 1) bad("local_evaluations", "expected an integer >= 1");
+  if (interval_boxes < 1) bad("interval_boxes", "expected an integer >= 1");
+  if (!(std::isfinite(interval_gap) && interval_gap > 0.0)) {
+    bad("interval_gap", "expected a finite number > 0");
+  }
   auto bound = [&](const char* key, const std::optional<double>& v) {
     if (v && !(std::isfinite(*v) && *v >= 0.0)) {
       bad(std::string("declared.") + key, "expected a finite bound >= 0");

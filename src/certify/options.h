@@ -20,14 +20,16 @@ namespace quadtune::certify {
 enum class Mode { kStrict, kPaper };
 
 /// How beta_1, beta_2, Psi_max and y_max are obtained: sup along the simulated runs
-/// (`trajectory`) or over sampled and locally maximised points of Q1 x Q2 (`set-sampled`).
-enum class Evidence { kTrajectory, kSetSampled };
+/// (`trajectory`), over sampled and locally maximised points of the region (`set-sampled`,
+/// a lower estimate: the certificate is "certified on sampled evidence" at best), or rigorous
+/// interval enclosures over the region by branch and bound (`interval`: "proved").
+enum class Evidence { kTrajectory, kSetSampled, kInterval };
 
 [[nodiscard]] std::string_view ToString(Mode mode);
 [[nodiscard]] std::string_view ToString(Evidence evidence);
 /// "strict" | "paper"; std::nullopt otherwise.
 [[nodiscard]] std::optional<Mode> ParseMode(std::string_view s);
-/// "trajectory" | "set-sampled"; std::nullopt otherwise.
+/// "trajectory" | "set-sampled" | "interval"; std::nullopt otherwise.
 [[nodiscard]] std::optional<Evidence> ParseEvidence(std::string_view s);
 
 struct CertifyOptions {
@@ -42,6 +44,8 @@ struct CertifyOptions {
   int local_starts = 3;      ///< NLopt local maximisations per supremum, from the worst samples.
   int local_evaluations = 400;  ///< Objective evaluations per local maximisation, >= 1.
   std::uint64_t seed = 1;    ///< Seed of the set samples (counter-based: per sample index).
+  int interval_boxes = 2000;  ///< Box budget of one interval enclosure (per mu_2), >= 1.
+  double interval_gap = 1e-3;  ///< Relative gap at which branch and bound stops, > 0.
   /// Declared bounds: when set they win over the formula bounds; the certificate says which.
   std::optional<double> delta_d;    ///< >= sup ||d'|| [m/s^3].
   std::optional<double> delta_tau;  ///< >= sup ||tau_d'|| [rad/s^3].

@@ -9,6 +9,8 @@
 #include <ceres/jet.h>
 #include <nlopt.hpp>
 
+#include "certify/enclosure.h"
+#include "certify/flow.h"
 #include "common/random.h"
 #include "sim/trace.h"
 
@@ -320,7 +322,7 @@ double Objective(unsigned n, const double* v, double* /*grad*/, void* data) {
 Suprema SetSampledSuprema(const control::DobDscGains& gains, const model::Airframe& airframe,
                           const std::vector<scenario::Scenario>& scenarios,
                           const ClassBounds& bounds, double mu_2, const CertifyOptions& options,
-                          int threads) {
+                          int threads, const CertifiedRegion* region) {
   const double r = std::sqrt(2.0 * mu_2);
   Eigen::Vector3d R;
   for (int i = 0; i < 3; ++i) R[i] = std::max(bounds.e_p0_abs[i], r / gains.Gamma_p[i]);
@@ -352,6 +354,35 @@ Suprema SetSampledSuprema(const control::DobDscGains& gains, const model::Airfra
     if (eval.Evaluate(p, q, &c, &x)) {
       valid[static_cast<std::size_t>(i)] = 1;
       for (int k = 0; k < kQuantities; ++k) values[static_cast<std::size_t>(i)][k] = q[k];
+    }
+  }
+  // Region points: odd samples again, with exogenous values drawn from the region's ranges.
+  std::vector<std::array<double, kExoDims>> region_exo;
+  std::vector<std::array<double, kQuantities>> region_values;
+  std::vector<char> region_valid;
+  if (region != nullptr) {
+    const int nr = n / 2;
+    region_exo.resize(static_cast<std::size_t>(nr));
+    region_values.resize(static_cast<std::size_t>(nr));
+    region_valid.assign(static_cast<std::size_t>(nr), 0);
+#pragma omp parallel for num_threads(nthreads) schedule(static)
+    for (int k = 0; k < nr; ++k) {
+      const int i = 2 * k + 1;
+      const std::uint64_t base = SplitSeed(options.seed, static_cast<std::uint64_t>(i));
+      auto& exo = region_exo[static_cast<std::size_t>(k)];
+      for (int e = 0; e < kExoDims; ++e) {
+        const ValueRange& vr = region->exo[static_cast<std::size_t>(e)];
+        const double u = UniformOpen(Mix64(SplitSeed(base, 300 + static_cast<std::uint64_t>(e))));
+        exo[static_cast<std::size_t>(e)] = vr.lo + (vr.hi - vr.lo) * u;
+      }
+      const SetPoint& p = points[static_cast<std::size_t>(i)];
+      const ErrorCoordinates c = eval.Coordinates(p);
+      const ErrorVector packed = c.Packed();
+      double q[kQuantities];
+      if (RegionPointQuantities(gains, airframe, packed.data(), c.e_p, exo.data(), q)) {
+        region_valid[static_cast<std::size_t>(k)] = 1;
+        for (int m = 0; m < kQuantities; ++m) region_values[static_cast<std::size_t>(k)][m] = q[m];
+      }
     }
   }
   // Local maximisation from the worst samples of each quantity (ties: lower index first).
@@ -428,6 +459,39 @@ Suprema SetSampledSuprema(const control::DobDscGains& gains, const model::Airfra
     const std::string& name = scenarios[static_cast<std::size_t>(p.scenario)].name;
     for (int qi = 0; qi < kQuantities; ++qi) {
       sup[qi]->Offer(q[qi], name, p.v[kDims - 1], "random_sample", c, x);
+    }
+  }
+  for (std::size_t k = 0; k < region_valid.size(); ++k) {
+    if (!region_valid[k]) continue;
+    ++evaluations;
+    bool need = false;
+    for (int qi = 0; qi < kQuantities; ++qi) {
+      need = need || sup[qi]->state.empty() || region_values[k][qi] > sup[qi]->value;
+    }
+    if (!need) continue;
+    const SetPoint& p = points[2 * k + 1];
+    const ErrorCoordinates c = eval.Coordinates(p);
+    RegionPointT<double> pt;
+    const ErrorVector packed = c.Packed();
+    for (int i = 0; i < kErrorDims; ++i) pt.c[static_cast<std::size_t>(i)] = packed[i];
+    pt.e_p = c.e_p;
+    const auto& e = region_exo[k];
+    for (int i = 0; i < 3; ++i) {
+      pt.r.v[i] = e[static_cast<std::size_t>(i)];
+      pt.r.a[i] = e[static_cast<std::size_t>(3 + i)];
+      pt.r.j[i] = e[static_cast<std::size_t>(6 + i)];
+      pt.d[i] = e[static_cast<std::size_t>(13 + i)];
+      pt.tau_d[i] = e[static_cast<std::size_t>(16 + i)];
+    }
+    pt.r.psi = e[9];
+    pt.r.psi_dot = e[10];
+    pt.r.psi_ddot = e[11];
+    pt.r.psi_dddot = e[12];
+    const LoopStateT<double> xs = StateFromErrorsT<double>(gains, airframe, pt).x;
+    LoopState x(kLoopStates);
+    for (int i = 0; i < kLoopStates; ++i) x[i] = xs[i];
+    for (int qi = 0; qi < kQuantities; ++qi) {
+      sup[qi]->Offer(region_values[k][qi], "(region)", std::nan(""), "random_region_point", c, x);
     }
   }
   for (std::size_t ti = 0; ti < tasks.size(); ++ti) {

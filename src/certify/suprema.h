@@ -20,6 +20,7 @@
 #include "certify/bounds.h"
 #include "certify/lyapunov.h"
 #include "certify/options.h"
+#include "certify/region.h"
 #include "control/dob_dsc_controller.h"
 #include "cost/metrics.h"
 #include "scenario/scenario.h"
@@ -91,12 +92,16 @@ struct RunRecord {
 [[nodiscard]] Suprema TrajectorySuprema(const std::vector<RunRecord>& runs);
 
 /// Set-sampled suprema at level mu_2 (see the file comment). Deterministic for any `threads`:
-/// sample i draws from SplitSeed(seed, i); reductions run in index order.
+/// sample i draws from SplitSeed(seed, i); reductions run in index order. With a `region`,
+/// every odd sample draws its reference and disturbance values uniformly from the region's
+/// ranges (found_by "random_region_point") instead of a scenario at a time, so that the
+/// sampled set is the region the certificate states, not only the scenarios' own curves.
 [[nodiscard]] Suprema SetSampledSuprema(const control::DobDscGains& gains,
                                         const model::Airframe& airframe,
                                         const std::vector<scenario::Scenario>& scenarios,
                                         const ClassBounds& bounds, double mu_2,
-                                        const CertifyOptions& options, int threads);
+                                        const CertifyOptions& options, int threads,
+                                        const CertifiedRegion* region = nullptr);
 
 /// Initial V_T of a scenario (from ClosedLoop::InitialState, no simulation).
 [[nodiscard]] double InitialVT(const control::DobDscGains& gains, const model::Airframe& airframe,

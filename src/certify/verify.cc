@@ -16,11 +16,13 @@ std::string Fmt(const char* format, double a, double b = 0.0, double c = 0.0, do
   return buf;
 }
 
-void SetSuprema(const Suprema& s, TheoremConstants* c) {
-  c->beta_1 = s.beta_1.value;
-  c->beta_2 = s.beta_2.value;
-  c->psi_max = s.psi_max.value;
-  c->y_max = s.y_max.value;
+/// The constants the algebra uses: the suprema times (1 + margin) (y_max stays >= 1).
+void SetSuprema(const Suprema& s, TheoremConstants* c, double margin = 0.0) {
+  const double f = 1.0 + margin;
+  c->beta_1 = s.beta_1.value * f;
+  c->beta_2 = s.beta_2.value * f;
+  c->psi_max = s.psi_max.value * f;
+  c->y_max = std::max(1.0, s.y_max.value * f);
 }
 
 /// Unbounded suprema (zeta reaches 0 on the set).
@@ -47,6 +49,8 @@ struct Attempt {
   TheoremResult theorem;
   Suprema suprema;
   bool unbounded = false;
+  bool has_enclosure = false;
+  EnclosureResult enclosure;
 };
 
 /// Evaluates the theorem at one mu_2 with set-sampled suprema (or unbounded ones above the
@@ -58,10 +62,35 @@ Attempt AttemptAt(const VerifyInput& in, const ClassBounds& bounds, const Theore
   a.constants = base;
   a.constants.mu_2 = mu_2;
   a.unbounded = !(ZetaLowerBound(in.gains, base.zeta_ref_min, base.e_pz0_max, mu_2) > 0.0);
-  a.suprema = a.unbounded ? UnboundedSuprema("set-sampled")
+  const bool interval = in.options.evidence == Evidence::kInterval;
+  const char* evidence = interval ? "interval" : "set-sampled";
+  const CertifiedRegion region = RegionOf(in.gains, in.airframe, in.scenarios, mu_2);
+  a.suprema = a.unbounded ? UnboundedSuprema(evidence)
                           : SetSampledSuprema(in.gains, in.airframe, in.scenarios, bounds, mu_2,
-                                              in.options, in.threads);
-  SetSuprema(a.suprema, &a.constants);
+                                              in.options, in.threads, &region);
+  if (interval && !a.unbounded) {
+    // The sampled values are attained: lower ends. The algebra uses the proved upper ends, so
+    // the (mu_2, eps) search runs on enclosures and its final margin is a proved margin.
+    EnclosureOptions eo;
+    eo.max_boxes = in.options.interval_boxes;
+    eo.rel_gap = in.options.interval_gap;
+    a.enclosure = EncloseSuprema(in.gains, in.airframe, region, a.suprema.beta_1.value,
+                                 a.suprema.beta_2.value, a.suprema.psi_max.value,
+                                 a.suprema.y_max.value, eo);
+    a.has_enclosure = true;
+    a.suprema.beta_1.value = a.enclosure.beta_1.upper;
+    a.suprema.beta_2.value = a.enclosure.beta_2.upper;
+    a.suprema.psi_max.value = a.enclosure.psi_max.upper;
+    a.suprema.y_max.value = a.enclosure.y_max.upper;
+    for (Supremum* p : {&a.suprema.beta_1, &a.suprema.beta_2, &a.suprema.psi_max,
+                        &a.suprema.y_max}) {
+      p->evidence = "interval";
+      p->found_by = "interval_enclosure";
+      p->samples = a.enclosure.boxes;
+    }
+  }
+  SetSuprema(a.suprema, &a.constants,
+             in.options.evidence == Evidence::kSetSampled ? kSampledSupremumMargin : 0.0);
   const double eps = OptimalEps(in.options.mode, in.gains, a.constants);
   a.constants.eps = std::isfinite(eps) ? eps : 1.0;
   a.theorem = EvaluateTheorem(in.options.mode, in.gains, a.constants, V_T0);
@@ -265,6 +294,13 @@ Certificate Verify(const VerifyInput& in) {
     c.theorem = a.theorem;
     c.suprema = a.suprema;
     c.suprema_unbounded = a.unbounded;
+    c.has_enclosure = a.has_enclosure;
+    c.enclosure = a.enclosure;
+    if (in.options.evidence == Evidence::kSetSampled) c.sampled_margin = kSampledSupremumMargin;
+  }
+  c.region = RegionOf(in.gains, in.airframe, in.scenarios, c.constants.mu_2);
+  for (const std::string& o : c.region.Outside()) {
+    c.notes.push_back("outside the certified region: " + o);
   }
 
   // Refutation: what the certificate claims about every run. With V_T' <= -k c0 V_T + c1
@@ -336,8 +372,42 @@ Certificate Verify(const VerifyInput& in) {
   } else {
     c.verdict = "not_certified";
   }
+  if (c.has_enclosure && !c.theorem.all_hold && !c.suprema_unbounded) {
+    // Undecided when the attained (lower) ends would satisfy the conditions at this mu_2: the
+    // enclosure is too loose to decide; the gap is the reason.
+    TheoremConstants lower = c.constants;
+    lower.beta_1 = c.enclosure.beta_1.lower;
+    lower.beta_2 = c.enclosure.beta_2.lower;
+    lower.psi_max = c.enclosure.psi_max.lower;
+    lower.y_max = std::max(1.0, c.enclosure.y_max.lower);
+    const double eps = OptimalEps(in.options.mode, in.gains, lower);
+    if (std::isfinite(eps)) lower.eps = eps;
+    if (EvaluateTheorem(in.options.mode, in.gains, lower, c.V_T0).all_hold) {
+      c.verdict = "unknown";
+      c.undecided = true;
+    }
+  }
+  c.strength = StrengthOf(c.verdict, c.evidence);
+  c.statement = StatementOf(c);
   if (const Condition* f = c.theorem.FirstFailure()) {
     c.explanation = FailureText(c, *f);
+    if (c.has_enclosure) {
+      const EnclosureResult& e = c.enclosure;
+      c.explanation +=
+          Fmt(" Interval enclosures at mu_2 = %.6g: beta_1 in [%.6g, %.6g], ", c.constants.mu_2,
+              e.beta_1.lower, e.beta_1.upper) +
+          Fmt("beta_2 in [%.6g, %.6g], psi_max in [%.6g, ", e.beta_2.lower, e.beta_2.upper,
+              e.psi_max.lower) +
+          Fmt("%.6g], y_max in [%.6g, %.6g]", e.psi_max.upper, e.y_max.lower, e.y_max.upper) +
+          Fmt(" (%.0f boxes, %.0f pruned; ", static_cast<double>(e.boxes),
+              static_cast<double>(e.pruned)) +
+          (e.converged ? "gaps within interval_gap)." : "budget spent before the gaps closed).");
+      if (c.undecided) {
+        c.explanation += " UNDECIDED: the attained (sampled) values would satisfy the conditions; "
+                         "the upper ends do not. Raise certify.interval_boxes or accept the "
+                         "sampled level.";
+      }
+    }
   } else {
     c.explanation =
         Fmt("every condition holds: mu_2 = %.6g with eps = %.6g, c0 = %.6g, c1 = %.6g, ",

@@ -1,4 +1,4 @@
-// quadtune verify PROBLEM [--gains FILE] [--mode strict|paper] [--evidence trajectory|set-sampled]
+// quadtune verify PROBLEM [--gains FILE] [--mode strict|paper] [--evidence trajectory|set-sampled|interval]
 //                         [--out DIR] [--threads N]
 #include <algorithm>
 #include <cstdio>
@@ -39,7 +39,7 @@ int RunVerify(const VerifyArgs& a, Context& ctx) {
   if (!a.evidence.empty()) {
     const auto e = certify::ParseEvidence(a.evidence);
     if (!e) {
-      throw InputError("--evidence: expected trajectory or set-sampled, got '" + a.evidence + "'");
+      throw InputError("--evidence: expected trajectory, set-sampled or interval, got '" + a.evidence + "'");
     }
     in.options.evidence = *e;
   }
@@ -81,8 +81,10 @@ void AddVerifyCommand(CLI::App& app, Context& ctx) {
                   "strict (sound conditions, default) or paper (exactly (32)-(33)); overrides "
                   "the problem's certify.mode");
   cmd->add_option("--evidence", args->evidence,
-                  "trajectory (sup along the runs) or set-sampled (sup over sampled points of "
-                  "the invariant set, default); overrides certify.evidence");
+                  "trajectory (sup along the runs), set-sampled (sup over sampled points of "
+                  "the region, default: a lower estimate, so at best 'certified on sampled "
+                  "evidence') or interval (rigorous enclosures over the region: 'proved'); "
+                  "overrides certify.evidence");
   cmd->add_option("--out", args->out_dir, "Output directory (created if missing)")
       ->capture_default_str();
   cmd->add_option("--threads", args->threads,

@@ -470,7 +470,8 @@ void ReadCertify(YamlReader& r, const YAML::Node& n, const std::string& path,
                  certify::CertifyOptions* c) {
   if (!r.ExpectMap(n, path,
                    {"mode", "evidence", "mu2_range", "mu2_grid", "mu2_refine", "samples",
-                    "local_starts", "local_evaluations", "seed", "declared"},
+                    "local_starts", "local_evaluations", "seed", "declared", "interval_boxes",
+                    "interval_gap"},
                    {})) {
     return;
   }
@@ -487,7 +488,7 @@ void ReadCertify(YamlReader& r, const YAML::Node& n, const std::string& path,
       c->evidence = *e;
     } else {
       r.Error(n["evidence"], path + ".evidence",
-              "expected 'trajectory' or 'set-sampled', got '" + s + "'");
+              "expected 'trajectory', 'set-sampled' or 'interval', got '" + s + "'");
     }
   }
   if (Eigen::Vector2d range; r.ReadVector<2>(n, path, "mu2_range", &range)) {
@@ -501,6 +502,8 @@ void ReadCertify(YamlReader& r, const YAML::Node& n, const std::string& path,
   if (r.ReadInt(n, path, "local_starts", &v)) c->local_starts = static_cast<int>(v);
   if (r.ReadInt(n, path, "local_evaluations", &v)) c->local_evaluations = static_cast<int>(v);
   r.ReadUint64(n, path, "seed", &c->seed);
+  if (r.ReadInt(n, path, "interval_boxes", &v)) c->interval_boxes = static_cast<int>(v);
+  if (double g = 0.0; r.ReadDouble(n, path, "interval_gap", &g)) c->interval_gap = g;
   if (r.Has(n, "declared")) {
     const std::string p = path + ".declared";
     const YAML::Node d = n["declared"];

@@ -157,7 +157,9 @@ void WriteCertify(std::ostream& o, const certify::CertifyOptions& c) {
     << Num(c.mu2_min) << ", " << Num(c.mu2_max) << "]\n  mu2_grid: " << c.mu2_grid
     << "\n  mu2_refine: " << c.mu2_refine << "\n  samples: " << c.samples
     << "\n  local_starts: " << c.local_starts
-    << "\n  local_evaluations: " << c.local_evaluations << "\n  seed: " << c.seed << "\n";
+    << "\n  local_evaluations: " << c.local_evaluations << "\n  seed: " << c.seed
+    << "\n  interval_boxes: " << c.interval_boxes << "\n  interval_gap: " << Num(c.interval_gap)
+    << "\n";
   if (c.delta_d || c.delta_tau || c.mu_1) {
     o << "  declared:\n";
     if (c.delta_d) o << "    delta_d: " << Num(*c.delta_d) << "\n";

@@ -6,3 +6,5 @@ quadtune_add_test(certify_problem_cli_test SOURCES problem_cli_test.cc LIBS quad
 quadtune_add_test(certify_margin_test SOURCES margin_test.cc LIBS quadtune::certify)
 quadtune_add_test(certify_mutation_test SOURCES mutation_test.cc
   LIBS quadtune::certify quadtune::problem nlohmann_json::nlohmann_json)
+quadtune_add_test(certify_interval_test SOURCES interval_test.cc
+  LIBS quadtune::certify quadtune::problem)
