@@ -7,6 +7,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "certify/affine.h"
 #include "certify/dual.h"
 #include "certify/flow.h"
 #include "certify/interval.h"
@@ -18,9 +19,7 @@ namespace {
 constexpr int kBall = kPointErrorDims;     // 20
 constexpr int kDims = kBall + 3 + kExoDims;  // 42
 constexpr int kQ = 4;                      // beta_1, beta_2, psi_max, y_max
-using G = Dual<Interval, kDims>;
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
-using Box = std::array<Interval, kDims>;
 
 template <typename T>
 RegionPointT<T> PointFrom(const std::array<T, kDims>& u) {
@@ -101,115 +100,90 @@ double SpectralUpper(const std::vector<std::array<Interval, kBall>>& J) {
   return RoundUp(mid_norm + rad_norm);
 }
 
+constexpr int kY = 3 + kExoDims;  // e_p and the exogenous values: the box part
+using Aff = Affine<kDims, kBall>;
+using YBox = std::array<Interval, kY>;
+
 struct Leaf {
-  Box box;
+  YBox box;
   std::array<double, kQ> upper{};
-  std::array<double, kDims> contribution{};  ///< How much each dimension widens the bounds.
+  std::array<double, kY> contribution{};  ///< How much each box dimension widens the bounds.
   bool unbounded = false;
 };
 
+/// Evaluates the four bounds on one box of (e_p, exogenous values) times the whole ball.
 class Evaluator {
  public:
   Evaluator(const control::DobDscGains& gains, const model::Airframe& airframe, double r)
       : gains_(gains), airframe_(airframe), r_(r) {}
 
-  /// Smallest |x| over the ball part of the box, squared, rounded down: > r^2 misses the ball.
-  [[nodiscard]] bool MissesBall(const Box& b) const {
-    double s = 0.0;
-    for (int i = 0; i < kBall; ++i) {
-      const Interval& e = b[static_cast<std::size_t>(i)];
-      const double m = e.ContainsZero() ? 0.0 : std::min(std::abs(e.lo), std::abs(e.hi));
-      s = RoundDown(s + RoundDown(m * m));
-    }
-    return s > RoundUp(r_ * r_);
-  }
+  void SetWeights(const std::array<double, kQ>& w) { weights_ = w; }
 
   void Evaluate(Leaf* leaf) const {
-    const Box& b = leaf->box;
-    std::array<G, kDims> u;
-    std::array<Interval, kDims> centre;
-    std::array<double, kDims> half{};
-    double diag2 = 0.0, c2 = 0.0;
-    for (int i = 0; i < kDims; ++i) {
-      const auto s = static_cast<std::size_t>(i);
-      u[s] = G::Variable(b[s], i);
-      const double m = b[s].Mid();
-      centre[s] = Interval(m);
-      half[s] = std::max(RoundUp(b[s].hi - m), RoundUp(m - b[s].lo));
-      if (i < kBall) {
-        diag2 = RoundUp(diag2 + RoundUp(half[s] * half[s]));
-        c2 = RoundUp(c2 + RoundUp(m * m));
-      }
+    std::array<Aff, kDims> u;
+    for (int i = 0; i < kBall; ++i) {
+      Aff x(0.0);
+      x.a[static_cast<std::size_t>(i)] = r_;  // c_i = r eps_i, ||eps_ball|| <= 1
+      u[static_cast<std::size_t>(i)] = x;
     }
-    // |x - c| over the ball part inside the box.
-    const double rho = std::min(RoundUp(std::sqrt(diag2)), RoundUp(r_ + RoundUp(std::sqrt(c2))));
-    const RatesT<G> f = RatesAtT<G>(gains_, airframe_, PointFrom<G>(u));
-    const RatesT<Interval> fc = RatesAtT<Interval>(gains_, airframe_, PointFrom<Interval>(centre));
-    leaf->unbounded = f.eps1.a.ContainsZero() || !f.eps1.a.IsValid();
+    for (int k = 0; k < kY; ++k) {
+      const Interval& b = leaf->box[static_cast<std::size_t>(k)];
+      Aff x(b.lo);
+      if (b.hi > b.lo) {
+        const double m = b.Mid();
+        x.c = m;
+        x.a[static_cast<std::size_t>(kBall + k)] = std::max(RoundUp(b.hi - m), RoundUp(m - b.lo));
+      }
+      u[static_cast<std::size_t>(kBall + k)] = x;
+    }
+    const RatesT<Aff> f = RatesAtT<Aff>(gains_, airframe_, PointFrom<Aff>(u));
     leaf->contribution.fill(0.0);
+    const Interval eps1 = f.eps1.Range();
+    leaf->unbounded = !eps1.IsValid() || eps1.ContainsZero();
     if (leaf->unbounded) {
       leaf->upper.fill(kInfinity);
-      for (int i = 0; i < kDims; ++i) leaf->contribution[static_cast<std::size_t>(i)] = half[static_cast<std::size_t>(i)];
+      for (int k = 0; k < kY; ++k) leaf->contribution[static_cast<std::size_t>(k)] = leaf->box[static_cast<std::size_t>(k)].Width();
       return;
     }
-    // Vector quantities: ||alpha_1'||, ||alpha_2'||.
-    auto vector_bound = [&](const G* rows, const Interval* centre_rows, int k, double weight) {
-      double natural[3], at_c[3], spread[3];
-      std::vector<std::array<Interval, kBall>> J(static_cast<std::size_t>(k));
+    auto contribute = [&](const Aff& x, double weight) {
+      for (int k = 0; k < kY; ++k) {
+        leaf->contribution[static_cast<std::size_t>(k)] +=
+            weight * std::abs(x.a[static_cast<std::size_t>(kBall + k)]);
+      }
+    };
+    // ||c + A_ball eps + A_box eps' + e u|| <= ||c|| + ||A_ball||_2 + ||box parts|| + ||e||.
+    auto vector_bound = [&](const Aff* rows, int k, double weight) {
+      double centre[3], box[3], err[3];
+      std::vector<std::array<Interval, kBall>> A(static_cast<std::size_t>(k));
       for (int i = 0; i < k; ++i) {
-        natural[i] = rows[i].a.IsValid() ? rows[i].a.Mag() : kInfinity;
-        at_c[i] = centre_rows[i].IsValid() ? centre_rows[i].Mag() : kInfinity;
-        double t = 0.0;
-        for (int j = 0; j < kDims; ++j) {
-          const auto s = static_cast<std::size_t>(j);
-          const Interval& g = rows[i].v[s];
-          const double mag = g.IsValid() ? g.Mag() : kInfinity;
-          if (j < kBall) {
-            J[static_cast<std::size_t>(i)][s] = g;
-          } else {
-            t = RoundUp(t + RoundUp(mag * half[s]));
-          }
-          leaf->contribution[s] += weight * mag * half[s];
+        if (!rows[i].IsValid()) return kInfinity;
+        centre[i] = std::abs(rows[i].c);
+        box[i] = rows[i].BoxPart();
+        err[i] = rows[i].e;
+        for (int j = 0; j < kBall; ++j) {
+          A[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)] =
+              Interval(rows[i].a[static_cast<std::size_t>(j)]);
         }
-        spread[i] = t;
+        contribute(rows[i], weight);
       }
-      const double nat = NormUp(natural, k);
-      const double centred =
-          RoundUp(RoundUp(NormUp(at_c, k) + RoundUp(SpectralUpper(J) * rho)) + NormUp(spread, k));
-      const double v = std::min(nat, centred);
+      const double v = RoundUp(RoundUp(NormUp(centre, k) + SpectralUpper(A)) +
+                               RoundUp(NormUp(box, k) + NormUp(err, k)));
       return std::isnan(v) ? kInfinity : v;
     };
-    auto scalar_bound = [&](const G& g, const Interval& gc, double weight) {
-      if (!g.a.IsValid() || !gc.IsValid()) return kInfinity;
-      double grad2 = 0.0, t = 0.0;
-      for (int j = 0; j < kDims; ++j) {
-        const auto s = static_cast<std::size_t>(j);
-        const double mag = g.v[s].IsValid() ? g.v[s].Mag() : kInfinity;
-        if (j < kBall) {
-          grad2 = RoundUp(grad2 + RoundUp(mag * mag));
-        } else {
-          t = RoundUp(t + RoundUp(mag * half[s]));
-        }
-        leaf->contribution[s] += weight * mag * half[s];
-      }
-      const double centred = RoundUp(RoundUp(gc.hi + RoundUp(RoundUp(std::sqrt(grad2)) * rho)) + t);
-      const double v = std::min(g.a.hi, centred);
-      return std::isnan(v) ? kInfinity : v;
+    auto scalar_bound = [&](const Aff& x, double weight) {
+      if (!x.IsValid()) return kInfinity;
+      contribute(x, weight);
+      return x.Range().hi;
     };
-    const double w1 = 1.0 / std::max(weights_[0], 1e-300), w2 = 1.0 / std::max(weights_[1], 1e-300);
-    const double w3 = 1.0 / std::max(weights_[2], 1e-300), w4 = 1.0 / std::max(weights_[3], 1e-300);
-    const Interval c1[2] = {fc.alpha1_dot[0], fc.alpha1_dot[1]};
-    const Interval c2v[3] = {fc.alpha2_dot[0], fc.alpha2_dot[1], fc.alpha2_dot[2]};
-    const G r1[2] = {f.alpha1_dot[0], f.alpha1_dot[1]};
-    const G r2[3] = {f.alpha2_dot[0], f.alpha2_dot[1], f.alpha2_dot[2]};
-    leaf->upper[0] = vector_bound(r1, c1, 2, w1);
-    leaf->upper[1] = vector_bound(r2, c2v, 3, w2);
-    leaf->upper[2] = scalar_bound(f.psi, fc.psi, w3);
-    leaf->upper[3] = std::max(scalar_bound(f.y_phi, fc.y_phi, w4),
-                              scalar_bound(f.y_theta, fc.y_theta, w4));
+    const double w[kQ] = {1.0 / weights_[0], 1.0 / weights_[1], 1.0 / weights_[2],
+                          1.0 / weights_[3]};
+    const Aff r1[2] = {f.alpha1_dot[0], f.alpha1_dot[1]};
+    const Aff r2[3] = {f.alpha2_dot[0], f.alpha2_dot[1], f.alpha2_dot[2]};
+    leaf->upper[0] = vector_bound(r1, 2, w[0]);
+    leaf->upper[1] = vector_bound(r2, 3, w[1]);
+    leaf->upper[2] = scalar_bound(f.psi, w[2]);
+    leaf->upper[3] = std::max(scalar_bound(f.y_phi, w[3]), scalar_bound(f.y_theta, w[3]));
   }
-
-  void SetWeights(const std::array<double, kQ>& w) { weights_ = w; }
 
  private:
   const control::DobDscGains& gains_;
@@ -252,13 +226,12 @@ EnclosureResult EncloseSuprema(const control::DobDscGains& gains, const model::A
   for (int q = 0; q < kQ; ++q) scale[static_cast<std::size_t>(q)] = std::max(lower[static_cast<std::size_t>(q)], 1e-12);
   eval.SetWeights(scale);
   Leaf root;
-  for (int i = 0; i < kBall; ++i) root.box[static_cast<std::size_t>(i)] = Interval(-r, r);
   for (int i = 0; i < 3; ++i) {
-    root.box[static_cast<std::size_t>(kBall + i)] = Interval(-region.e_p_box[i], region.e_p_box[i]);
+    root.box[static_cast<std::size_t>(i)] = Interval(-region.e_p_box[i], region.e_p_box[i]);
   }
   for (int i = 0; i < kExoDims; ++i) {
     const ValueRange& v = region.exo[static_cast<std::size_t>(i)];
-    root.box[static_cast<std::size_t>(kBall + 3 + i)] = Interval(v.lo, v.hi);
+    root.box[static_cast<std::size_t>(3 + i)] = Interval(v.lo, v.hi);
   }
   EnclosureResult res;
   std::vector<Leaf> leaves;
@@ -273,7 +246,7 @@ EnclosureResult EncloseSuprema(const control::DobDscGains& gains, const model::A
     }
     return g;
   };
-  while (res.boxes < options.max_boxes) {
+  while (res.boxes + 2 <= options.max_boxes) {
     std::size_t worst = 0;
     double worst_gap = -1.0;
     for (std::size_t i = 0; i < leaves.size(); ++i) {
@@ -283,16 +256,15 @@ EnclosureResult EncloseSuprema(const control::DobDscGains& gains, const model::A
         worst = i;
       }
     }
-    if (leaves.empty() || !(worst_gap > options.rel_gap)) break;
-    Leaf parent = leaves[worst];
+    if (!(worst_gap > options.rel_gap)) break;
+    const Leaf parent = leaves[worst];
     int dim = -1;
     double best = -1.0;
-    for (int j = 0; j < kDims; ++j) {
+    for (int j = 0; j < kY; ++j) {
       const auto s = static_cast<std::size_t>(j);
       if (!(parent.box[s].Width() > 0.0)) continue;
-      const double c = parent.contribution[s];
-      if (c > best) {
-        best = c;
+      if (parent.contribution[s] > best) {
+        best = parent.contribution[s];
         dim = j;
       }
     }
@@ -304,10 +276,6 @@ EnclosureResult EncloseSuprema(const control::DobDscGains& gains, const model::A
       Leaf child;
       child.box = parent.box;
       child.box[sd] = side == 0 ? Interval(parent.box[sd].lo, m) : Interval(m, parent.box[sd].hi);
-      if (eval.MissesBall(child.box)) {
-        ++res.pruned;
-        continue;
-      }
       eval.Evaluate(&child);
       // The child lies in the parent: the parent's bound holds on it too.
       for (int q = 0; q < kQ; ++q) {

@@ -1,18 +1,17 @@
 // Interval evidence: rigorous upper bounds of beta_1 = sup ||alpha_1'||, beta_2 = sup
 // ||alpha_2'||, Psi_max = sup zeta^2 (1 + thetabar^2) and y_max = sup max(sec^2 phi, sec^2 theta)
 // over a CertifiedRegion (certify/region.h), by branch and bound on boxes:
-//  - a box holds the 20 error coordinates (a box meeting the ball {|c| <= r}, r = sqrt(2 mu_2)),
-//    e_p (3) and the 19 exogenous values; boxes that miss the ball are pruned;
-//  - on a box, RatesAtT (certify/flow.h) runs on Dual<Interval, 42> (values and gradients over
-//    the box, outward-rounded, certify/interval.h) and on Interval at the box centre; the bound
-//    of a quantity is the smaller of the natural enclosure and the centred (mean-value) form
-//      f(x) in f(c) + J_ball (x - c) + sum_j J_j (y_j - c_j),
-//    where x - c ranges over the part of the ball in the box (|x - c| <= rho: the smaller of the
-//    box's half-diagonal and r + |c|) and ||J_ball||_2 is bounded rigorously (midpoint matrix
-//    by a verified eigenvalue bound, radius matrix by its Frobenius norm);
+//  - the 20 error coordinates range over the whole ball {|c| <= r}, r = sqrt(2 mu_2), as 20
+//    affine noise symbols constrained to the unit ball (certify/affine.h); e_p (3) and the 19
+//    exogenous values range over a box, one symbol each;
+//  - on a box, RatesAtT (certify/flow.h) runs on Dual<Affine, 1>: alpha' along the flow as an
+//    affine form of the symbols with a rigorous error term; the bound of a vector quantity
+//    c + A eps + e u is ||c|| + ||A_ball||_2 (verified eigenvalue bound) + ||A_box rows||_1 +
+//    ||e||, of a scalar the upper end of its range;
 //  - the box with the largest relative gap to the lower bound (the sampled supremum) is
-//    bisected along the dimension that contributes most, until every gap is within the stated
-//    tolerance or the box budget is spent. Boxes where eps_1 (zeta) may be 0 are unbounded.
+//    bisected along the box dimension with the largest weighted coefficient, until every gap
+//    is within the stated tolerance or the box budget is spent. Boxes where eps_1 (zeta) may
+//    be 0 are unbounded.
 // The result holds for the exact real closed loop of the paper's plant on the region: every
 // rounding of the evaluation is enclosed.
 #pragma once

@@ -487,7 +487,7 @@ Suprema SetSampledSuprema(const control::DobDscGains& gains, const model::Airfra
     pt.r.psi_dot = e[10];
     pt.r.psi_ddot = e[11];
     pt.r.psi_dddot = e[12];
-    const LoopStateT<double> xs = StateFromErrorsT<double>(gains, airframe, pt).x;
+    const LoopStateT<double> xs = ErrorDynamicsAt<double>(gains, airframe, pt).x;
     LoopState x(kLoopStates);
     for (int i = 0; i < kLoopStates; ++i) x[i] = xs[i];
     for (int qi = 0; qi < kQuantities; ++qi) {
