@@ -61,6 +61,11 @@ ordered_json SupremumJson(const Supremum& s, bool unbounded) {
     return j;
   }
   j["found_by"] = s.found_by;
+  if (s.evidence == "set-sampled") {
+    j["convergence"] = {{"from_worst_samples", Num(s.route_samples)},
+                        {"from_steepest_directions", Num(s.route_directions)},
+                        {"converged", s.converged}};
+  }
   j["scenario"] = s.scenario;
   j["t"] = Num(s.t);
   ordered_json at;

@@ -6,6 +6,7 @@
 #include <memory>
 #include <numeric>
 
+#include <Eigen/SVD>
 #include <ceres/jet.h>
 #include <nlopt.hpp>
 
@@ -283,7 +284,50 @@ class SetEvaluator {
 struct LocalTask {
   int quantity = 0;
   SetPoint start;
+  bool direction = false;  ///< Started along the top singular direction (else a worst sample).
 };
+
+/// The unit direction of the error coordinates in which quantity qi grows fastest at a point:
+/// the top right singular vector of the Jacobian of alpha_1' (qi = 0) or alpha_2' (qi = 1), the
+/// gradient of psi (2) or of the larger sec^2 (3); by forward mode (Dual<double, 20>) through
+/// RatesAtT. Zero when the point is not valid.
+ErrorVector SteepestDirection(const control::DobDscGains& gains, const model::Airframe& airframe,
+                              const scenario::Scenario& s, const ErrorCoordinates& c, double t,
+                              int qi) {
+  using D = Dual<double, kErrorDims>;
+  RegionPointT<D> pt;
+  const ErrorVector packed = c.Packed();
+  for (int i = 0; i < kErrorDims; ++i) pt.c[static_cast<std::size_t>(i)] = D::Variable(packed[i], i);
+  const scenario::ReferenceSample r = s.reference.Sample(t);
+  const Eigen::Vector3d d = s.d.Value(t), tau_d = s.tau_d.Value(t);
+  for (int i = 0; i < 3; ++i) {
+    pt.e_p[i] = D(c.e_p[i]);
+    pt.r.p[i] = D(0.0);
+    pt.r.v[i] = D(r.v[i]);
+    pt.r.a[i] = D(r.a[i]);
+    pt.r.j[i] = D(r.j[i]);
+    pt.d[i] = D(d[i]);
+    pt.tau_d[i] = D(tau_d[i]);
+  }
+  pt.r.psi = D(r.psi);
+  pt.r.psi_dot = D(r.psi_dot);
+  pt.r.psi_ddot = D(r.psi_ddot);
+  pt.r.psi_dddot = D(r.psi_dddot);
+  const RatesT<D> f = RatesAtT<D>(gains, airframe, pt);
+  if (f.eps1.a == 0.0) return ErrorVector::Zero();
+  std::vector<const D*> rows;
+  if (qi == 0) rows = {&f.alpha1_dot[0], &f.alpha1_dot[1]};
+  if (qi == 1) rows = {&f.alpha2_dot[0], &f.alpha2_dot[1], &f.alpha2_dot[2]};
+  if (qi == 2) rows = {&f.psi};
+  if (qi == 3) rows = {f.y_phi.a >= f.y_theta.a ? &f.y_phi : &f.y_theta};
+  Eigen::MatrixXd J(static_cast<int>(rows.size()), kErrorDims);
+  for (int i = 0; i < J.rows(); ++i) {
+    for (int k = 0; k < kErrorDims; ++k) J(i, k) = rows[static_cast<std::size_t>(i)]->v[static_cast<std::size_t>(k)];
+  }
+  if (!J.allFinite() || J.norm() == 0.0) return ErrorVector::Zero();
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeFullV);
+  return svd.matrixV().col(0);
+}
 
 struct LocalResult {
   double value = -1.0;
@@ -399,6 +443,20 @@ Suprema SetSampledSuprema(const control::DobDscGains& gains, const model::Airfra
       return va > vb || (va == vb && a < b);
     });
     for (int k = 0; k < m; ++k) tasks.push_back({qi, points[static_cast<std::size_t>(order[static_cast<std::size_t>(k)])]});
+    // Two more starts on the boundary of the ball, along +- the steepest direction at the
+    // worst sample: for a loop that is nearly linear on the set they start at the maximum.
+    if (m > 0 && options.local_starts > 0) {
+      const SetPoint& w = points[static_cast<std::size_t>(order[0])];
+      const scenario::Scenario& s = scenarios[static_cast<std::size_t>(w.scenario)];
+      const ErrorVector dir = SteepestDirection(gains, airframe, s, eval.Coordinates(w), w.v[kDims - 1], qi);
+      if (dir.norm() > 0.0) {
+        for (double sign : {1.0, -1.0}) {
+          SetPoint p = w;
+          p.v.head<kErrorDims>() = sign * r * dir;
+          tasks.push_back({qi, p, true});
+        }
+      }
+    }
   }
   std::vector<LocalResult> local(tasks.size());
   const int nt = static_cast<int>(tasks.size());
@@ -504,6 +562,23 @@ Suprema SetSampledSuprema(const control::DobDscGains& gains, const model::Airfra
     if (!eval.Evaluate(local[ti].best, q, &c, &x)) continue;
     sup[qi]->Offer(q[qi], scenarios[static_cast<std::size_t>(local[ti].best.scenario)].name,
                    local[ti].best.v[kDims - 1], "local_max", c, x);
+  }
+  // Convergence: the best local maximum from the worst samples against the best from the
+  // steepest directions. Two routes that agree within kSampledAgreement say the estimate has
+  // settled; a disagreement says the search is still finding higher values.
+  for (int qi = 0; qi < kQuantities; ++qi) {
+    double from_samples = -1.0, from_directions = -1.0;
+    for (std::size_t ti = 0; ti < tasks.size(); ++ti) {
+      if (tasks[ti].quantity != qi) continue;
+      double& into = tasks[ti].direction ? from_directions : from_samples;
+      into = std::max(into, local[ti].value);
+    }
+    Supremum& sp = *sup[qi];
+    sp.route_samples = from_samples;
+    sp.route_directions = from_directions;
+    const double hi = std::max(from_samples, from_directions);
+    const double lo = std::min(from_samples, from_directions);
+    sp.converged = lo > 0.0 && (hi - lo) <= kSampledAgreement * hi;
   }
   SetEvidence(&s, "set-sampled", evaluations);
   return s;

@@ -57,6 +57,11 @@ struct Supremum {
   std::string found_by;       ///< "run", "random_sample" or "local_max".
   ErrorCoordinates at;        ///< Error coordinates of the arg-max.
   std::vector<double> state;  ///< The 23-number state of the arg-max.
+  /// Set-sampled only: the best local maximum started from the worst samples, and from the
+  /// steepest directions (-1: none ran); converged when both ran and agree within
+  /// kSampledAgreement.
+  double route_samples = -1.0, route_directions = -1.0;
+  bool converged = false;
   /// Keeps the larger value; ties keep the earlier.
   void Offer(double v, const std::string& sc, double time, const std::string& how,
              const ErrorCoordinates& c, const LoopState& x);
@@ -65,6 +70,12 @@ struct Supremum {
 struct Suprema {
   Supremum beta_1, beta_2, psi_max, y_max;
 };
+
+/// Two local-maximisation routes (from the worst samples, from the steepest directions) whose
+/// best values agree within this relative gap are taken as converged: half the safety margin of
+/// a sampled certificate (kSampledSupremumMargin = 5%), so that the margin is not spent on a
+/// search that has not settled.
+inline constexpr double kSampledAgreement = 0.025;
 
 /// One simulated run and what it says about V_T.
 struct RunRecord {

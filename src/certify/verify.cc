@@ -311,6 +311,28 @@ Certificate Verify(const VerifyInput& in) {
   // bound plus what is left of the transient (the window of a short run need not have settled).
   c.max_V_T = 0.0;
   for (const RunRecord& r : c.runs) c.max_V_T = std::max(c.max_V_T, r.max_V_T);
+  // A sampled certificate needs settled estimates: the two local-maximisation routes agree.
+  if (c.theorem.all_hold && c.evidence == Evidence::kSetSampled && !c.suprema_unbounded) {
+    const std::pair<const char*, const Supremum*> sups[] = {{"beta_1", &c.suprema.beta_1},
+                                                           {"beta_2", &c.suprema.beta_2},
+                                                           {"psi_max", &c.suprema.psi_max},
+                                                           {"y_max", &c.suprema.y_max}};
+    for (const auto& [name, s] : sups) {
+      if (s->converged) continue;
+      const double hi = std::max(s->route_samples, s->route_directions);
+      const double lo = std::min(s->route_samples, s->route_directions);
+      std::string why = lo > 0.0 ? Fmt("the best local maxima from the worst samples (%.6g) and "
+                                       "from the steepest directions (%.6g) differ by %.3g%%",
+                                       s->route_samples, s->route_directions,
+                                       100.0 * (hi - lo) / hi)
+                                 : std::string("no local maximisation ran on both routes");
+      c.violations.push_back("set-sampled " + std::string(name) + " has not converged: " + why +
+                             Fmt(" (more than %.3g%%, half the safety margin): the estimate is "
+                                 "not settled; raise certify.samples, local_starts or "
+                                 "local_evaluations",
+                                 100.0 * kSampledAgreement));
+    }
+  }
   if (c.theorem.all_hold) {
     const double rate = kfac * c.theorem.c0;
     const double mu0_env = c.theorem.c1 / rate;
@@ -414,9 +436,9 @@ Certificate Verify(const VerifyInput& in) {
             c.constants.mu_2, c.constants.eps, c.theorem.c0, c.theorem.c1) +
         Fmt("mu_0 = %.6g, position bound %.6g m", c.theorem.mu_0, c.theorem.position_bound);
     if (!c.violations.empty()) {
-      c.explanation += "; BUT it is refuted (see refutation.violations): a declared bound "
-                       "below what the scenarios reach, or a bug in the certificate or the "
-                       "simulation";
+      c.explanation += "; BUT it is refuted or unsupported (see refutation.violations): a "
+                       "declared bound below what the scenarios reach, a sampled supremum that "
+                       "has not converged, or a bug in the certificate or the simulation";
     }
   }
   return c;

@@ -54,8 +54,8 @@ int RunVerify(const VerifyArgs& a, Context& ctx) {
           << dir.File("certificate.json") << "\n";
   if (!cert.violations.empty()) {
     ctx.err << "quadtune verify: " << cert.violations.size()
-            << " REFUTATION VIOLATION(S): simulation contradicts the certificate (see "
-               "refutation.violations)\n";
+            << " VIOLATION(S): the certificate is refuted or its evidence does not support it "
+               "(see refutation.violations)\n";
   }
   WriteReportAfterRun(a.out_dir, a.no_report, ctx);
   return cert.verdict == "certified" ? kExitOk : kExitNegative;

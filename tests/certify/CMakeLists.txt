@@ -7,4 +7,4 @@ quadtune_add_test(certify_margin_test SOURCES margin_test.cc LIBS quadtune::cert
 quadtune_add_test(certify_mutation_test SOURCES mutation_test.cc
   LIBS quadtune::certify quadtune::problem nlohmann_json::nlohmann_json)
 quadtune_add_test(certify_interval_test SOURCES interval_test.cc
-  LIBS quadtune::certify quadtune::problem)
+  LIBS quadtune::certify quadtune::problem nlohmann_json::nlohmann_json)

@@ -59,7 +59,7 @@ std::string ShortHoverText() {
   ReplaceOnce(&t, "mu2_refine: 6", "mu2_refine: 3");
   ReplaceOnce(&t, "samples: 2000", "samples: 50");
   ReplaceOnce(&t, "local_starts: 3", "local_starts: 1");
-  ReplaceOnce(&t, "local_evaluations: 400", "local_evaluations: 50");
+  ReplaceOnce(&t, "local_evaluations: 400", "local_evaluations: 200");
   return t;
 }
 

@@ -59,7 +59,7 @@ certify:
   mu2_refine: 3
   samples: 50
   local_starts: 1
-  local_evaluations: 50
+  local_evaluations: 200
   seed: 1
 scenarios:
   - name: hover_gusts
