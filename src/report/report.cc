@@ -351,9 +351,15 @@ struct Builder {
       const std::string v = StrAt(c, "verdict", "unknown");
       const std::string how = "(" + StrAt(c, "mode") + " mode, " + StrAt(c, "evidence") + " evidence)";
       if (v == "certified") {
+        const std::string strength = StrAt(At(c, "claim"), "strength", "");
+        const std::string what = strength == "proved"    ? "proved "
+                                 : strength == "sampled" ? "certified on sampled evidence, not proved "
+                                 : strength == "trajectory"
+                                     ? "certified on trajectory evidence only, not proved "
+                                     : "certified ";
         f.push_back({{"Theorem 1", Mark::kGood,
-                      "certified " + how + ": ||p - p_r|| is ultimately below " +
-                          Opt(NumAt(c, "position_bound"), "") + " m"},
+                      what + how + ": ||p - p_r|| is ultimately below " +
+                          Opt(NumAt(c, "position_bound"), "") + " m in the certificate's region"},
                      ""});
       } else if (v == "not_certified") {
         std::string first;
@@ -458,8 +464,17 @@ struct Builder {
     } else if (certified) {
       v.mark = Mark::kGood;
       v.answer = scenario_metrics.empty()
-                     ? "Safe by Theorem 1 (certified); no simulation results in this run."
-                     : "Yes: good in simulation, and Theorem 1 certifies the gains.";
+                     ? (StrAt(At(run.certificate, "claim"), "strength", "") == "proved"
+                            ? "Safe by Theorem 1 (proved on interval evidence, in the "
+                              "certificate's region); no simulation results in this run."
+                            : "Theorem 1 certifies the gains on " +
+                                  StrAt(run.certificate, "evidence") +
+                                  " evidence (not a proof); no simulation results in this run.")
+                     : StrAt(At(run.certificate, "claim"), "strength", "") == "proved"
+                         ? "Yes: good in simulation, and Theorem 1 is proved for the gains "
+                           "(interval evidence)."
+                         : "Yes: good in simulation, and Theorem 1 certifies the gains on " +
+                               StrAt(run.certificate, "evidence") + " evidence (not a proof).";
     } else {
       v.mark = Mark::kWarn;
       v.answer = "Good in simulation, safety not shown: no Theorem 1 certificate for these gains.";
@@ -988,6 +1003,12 @@ struct Builder {
     s.Paragraph("Verdict: " + std::string(v == "certified" ? "CERTIFIED" : v == "not_certified" ? "NOT CERTIFIED" : "UNKNOWN") +
                 " (mode " + StrAt(c, "mode") + ", evidence " + StrAt(c, "evidence") + "). " +
                 Capitalised(StrAt(c, "explanation")));
+    if (const std::string claim = StrAt(At(c, "claim"), "statement", ""); !claim.empty()) {
+      s.Paragraph("Claim: " + claim + ".");
+    }
+    if (const std::string region = StrAt(At(c, "region"), "in_words", ""); !region.empty()) {
+      s.Paragraph("Region the suprema cover: " + region + ".");
+    }
     if (!CertificateGainsMatch()) {
       s.Paragraph("Caution: the gains of certificate.json differ from the gains of problem.yaml; "
                   "this certificate is about other gains.");
