@@ -1,5 +1,8 @@
 # A problem that Theorem 1 of Ha & Park certifies in strict mode (quadtune verify): a 1.5 kg,
-# 450 mm class quadrotor holding a hover setpoint against slowly varying disturbances.
+# 450 mm class quadrotor holding a hover setpoint against slowly varying disturbances. On
+# interval evidence (quadtune verify problems/hover_450_certified.yaml --evidence interval) the
+# certificate is a proof for the region it states; on the default set-sampled evidence it is
+# "certified on sampled evidence" (README, Certificates).
 #
 # Airframe: the PX4 SITL "iris" model (3DR Iris, 450 mm class; PX4-SITL_gazebo-classic,
 # models/iris/iris.sdf.jinja): mass 1.5 kg, inertia diag(0.029125, 0.029125, 0.055225) kg m^2,
