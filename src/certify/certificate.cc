@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include <set>
+
 #include <nlohmann/json.hpp>
 
 #include "common/errors.h"
@@ -375,7 +377,22 @@ std::string Show(double v) {
 CheckResult CheckCertificateJson(const std::string& text) {
   json j;
   try {
-    j = json::parse(text);
+    // Duplicate keys are refused: nlohmann keeps the last one silently, so a certificate could
+    // show one value to a reader and another to this check.
+    std::vector<std::set<std::string>> open;
+    std::string duplicate;
+    const json::parser_callback_t cb = [&](int /*depth*/, json::parse_event_t event, json& parsed) {
+      if (event == json::parse_event_t::object_start) open.emplace_back();
+      if (event == json::parse_event_t::object_end && !open.empty()) open.pop_back();
+      if (event == json::parse_event_t::key && !open.empty() && parsed.is_string()) {
+        if (!open.back().insert(parsed.get<std::string>()).second && duplicate.empty()) {
+          duplicate = parsed.get<std::string>();
+        }
+      }
+      return true;
+    };
+    j = json::parse(text, cb);
+    if (!duplicate.empty()) Malformed(duplicate, "duplicate key");
   } catch (const json::exception& e) {
     // parse_error, and out_of_range for a number beyond double (e.g. 1e400; found by
     // tests/fuzz): both mean the text is not a certificate.
@@ -561,6 +578,33 @@ CheckResult CheckCertificateJson(const std::string& text) {
     if (EvaluateTheorem(mode, gains, lower, V_T0).all_hold) verdict = "unknown";
   }
   text_key("verdict", verdict);
+  // The refutation must agree with the verdict: it was checked exactly when the conditions
+  // hold, and a certified verdict needs every recorded run within its V_T bound.
+  const json& checked = Get(ref, "refutation.", "checked");
+  if (!checked.is_boolean()) Malformed("refutation.checked", "expected true or false");
+  if (checked.get<bool>() != t.all_hold) {
+    mismatch("refutation.checked", checked.dump(), t.all_hold ? "true" : "false");
+  }
+  const json& runs = Get(ref, "refutation.", "runs");
+  if (!runs.is_array()) Malformed("refutation.runs", "expected a list");
+  if (t.all_hold && runs.empty()) mismatch("refutation.runs", "no runs", "at least one");
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const std::string p = "refutation.runs[" + std::to_string(i) + "]";
+    const double r_v0 = Number(Get(runs[i], p + ".", "V_T0"), p + ".V_T0", nan);
+    const double r_max = Number(Get(runs[i], p + ".", "max_V_T"), p + ".max_V_T", nan);
+    const double r_bound = Number(Get(runs[i], p + ".", "V_T_bound"), p + ".V_T_bound", nan);
+    if (!Same(r_bound, std::max(r_v0, c.mu_2))) {
+      mismatch(p + ".V_T_bound", Show(r_bound), Show(std::max(r_v0, c.mu_2)));
+    }
+    const json& status = Get(runs[i], p + ".", "status");
+    if (verdict == "certified" &&
+        (!(r_max <= r_bound * (1.0 + kRefutationRelTol)) ||
+         !status.is_string() || status.get<std::string>() != "ok")) {
+      mismatch(p, "max_V_T " + Show(r_max) + " (status " + status.dump() + ") under a certified verdict",
+               "a violation in refutation.violations (max V_T above " + Show(r_bound) +
+                   " or a run that stopped)");
+    }
+  }
   const json& claim = Get(j, "", "claim");
   const json& strength = Get(claim, "claim.", "strength");
   if (!strength.is_string()) Malformed("claim.strength", "expected a string");

@@ -24,6 +24,10 @@ namespace quadtune::certify {
 /// such a certificate says "sampled", never "proved".
 inline constexpr double kSampledSupremumMargin = 0.05;
 
+/// Refutation slack on V_T(t) <= max(V_T(0), mu_2): RK4 at the problem's step reproduces V_T
+/// to ~1e-10 relative on these smooth runs; 1e-6 relative flags any real excursion.
+inline constexpr double kRefutationRelTol = 1e-6;
+
 /// One mu_2 the search evaluated.
 struct Mu2Trial {
   double mu_2 = 0.0;

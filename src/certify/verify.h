@@ -32,10 +32,6 @@ struct VerifyInput {
 /// condition mu_0 < mu_2 is strict, so the infimum itself never certifies.
 inline constexpr double kMu2RelMargin = 1e-6;
 
-/// Refutation slack on V_T(t) <= max(V_T(0), mu_2): RK4 at the problem's step reproduces V_T
-/// to ~1e-10 relative on these smooth runs; 1e-6 relative flags any real excursion.
-inline constexpr double kRefutationRelTol = 1e-6;
-
 /// A declared bound (certify.declared) below the sampled lower bound of the problem's own
 /// scenarios by more than this (relative) is a false premise: the samples are computed to
 /// ~1e-15 relative, so 1e-12 only absorbs rounding; a bound rounded down when copied from a

@@ -18,6 +18,7 @@
 #include "certify/region.h"
 #include "certify/suprema.h"
 #include "certify/verify.h"
+#include "common/errors.h"
 #include "common/random.h"
 #include "problem/problem.h"
 #include "test_utils/paper_problem.h"
@@ -368,6 +369,30 @@ TEST(CheckCertificate, RejectsAScenarioOutsideItsRegionAndAStrengthTheEvidenceCa
   j = nlohmann::json::parse(text);
   j["constants"]["beta_2"]["value"] = j["constants"]["beta_2"]["estimate"];  // margin dropped
   EXPECT_FALSE(CheckCertificateJson(j.dump()).consistent);
+}
+
+TEST(CheckCertificate, RejectsARefutationThatContradictsItsVerdictAndDuplicateKeys) {
+  VerifyInput in = Hover(0.01);
+  in.options.samples = 300;
+  const Certificate c = Verify(in);
+  ASSERT_EQ(c.verdict, "certified") << c.explanation;
+  const std::string text = CertificateJson(c);
+  nlohmann::json j = nlohmann::json::parse(text);
+  // A run far above its V_T bound under a certified verdict, with no violation recorded.
+  j["refutation"]["runs"][0]["max_V_T"] = 10.0 * j["refutation"]["runs"][0]["V_T_bound"].get<double>();
+  EXPECT_FALSE(CheckCertificateJson(j.dump()).consistent);
+  j = nlohmann::json::parse(text);
+  j["refutation"]["runs"][0]["status"] = "tilt_limit";  // a run that stopped, certified anyway
+  EXPECT_FALSE(CheckCertificateJson(j.dump()).consistent);
+  j = nlohmann::json::parse(text);
+  j["refutation"]["checked"] = false;  // the conditions hold, so the runs must have been checked
+  EXPECT_FALSE(CheckCertificateJson(j.dump()).consistent);
+  // The same key twice: a reader sees the first, nlohmann would keep the last.
+  std::string dup = text;
+  const std::size_t at = dup.find("\"verdict\"");
+  ASSERT_NE(at, std::string::npos);
+  dup.insert(at, "\"verdict\": \"not_certified\",\n  ");
+  EXPECT_THROW((void)CheckCertificateJson(dup), InputError);
 }
 
 }  // namespace
