@@ -42,7 +42,10 @@ std::vector<ValidationError> CertifyOptions::Validate(const std::string& prefix)
   if (samples < 1) bad("samples", "expected an integer >= 1");
   if (local_starts < 0) bad("local_starts", "expected an integer >= 0");
   if (local_evaluations < 1) bad("local_evaluations", "expected an integer >= 1");
-  if (interval_boxes < 1) bad("interval_boxes", "expected an integer >= 1");
+  if (interval_boxes < 1 || interval_boxes > kMaxIntervalBoxes) {
+    bad("interval_boxes", "expected an integer in [1, " + std::to_string(kMaxIntervalBoxes) +
+                              "], got " + std::to_string(interval_boxes));
+  }
   if (!(std::isfinite(interval_gap) && interval_gap > 0.0)) {
     bad("interval_gap", "expected a finite number > 0");
   }

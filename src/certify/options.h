@@ -32,6 +32,10 @@ enum class Evidence { kTrajectory, kSetSampled, kInterval };
 /// "trajectory" | "set-sampled" | "interval"; std::nullopt otherwise.
 [[nodiscard]] std::optional<Evidence> ParseEvidence(std::string_view s);
 
+/// Largest box budget of one interval enclosure: a box costs about 0.25 ms and 0.6 kB, so the
+/// cap bounds one enclosure to about a minute and 120 MB.
+inline constexpr int kMaxIntervalBoxes = 200000;
+
 struct CertifyOptions {
   Mode mode = Mode::kStrict;
   Evidence evidence = Evidence::kSetSampled;

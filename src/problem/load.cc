@@ -2,6 +2,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <numbers>
 #include <set>
 #include <sstream>
@@ -495,14 +496,24 @@ void ReadCertify(YamlReader& r, const YAML::Node& n, const std::string& path,
     c->mu2_min = range[0];
     c->mu2_max = range[1];
   }
-  long long v = 0;
-  if (r.ReadInt(n, path, "mu2_grid", &v)) c->mu2_grid = static_cast<int>(v);
-  if (r.ReadInt(n, path, "mu2_refine", &v)) c->mu2_refine = static_cast<int>(v);
-  if (r.ReadInt(n, path, "samples", &v)) c->samples = static_cast<int>(v);
-  if (r.ReadInt(n, path, "local_starts", &v)) c->local_starts = static_cast<int>(v);
-  if (r.ReadInt(n, path, "local_evaluations", &v)) c->local_evaluations = static_cast<int>(v);
+  // Counts are read at full width and refused outside int (no truncation: 4294967297 is not 1).
+  auto read_count = [&](const char* key, int* out) {
+    long long v = 0;
+    if (!r.ReadInt(n, path, key, &v)) return;
+    if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max()) {
+      r.Error(n[key], path + "." + key,
+              "expected an integer that fits in 32 bits, got " + std::to_string(v));
+      return;
+    }
+    *out = static_cast<int>(v);
+  };
+  read_count("mu2_grid", &c->mu2_grid);
+  read_count("mu2_refine", &c->mu2_refine);
+  read_count("samples", &c->samples);
+  read_count("local_starts", &c->local_starts);
+  read_count("local_evaluations", &c->local_evaluations);
   r.ReadUint64(n, path, "seed", &c->seed);
-  if (r.ReadInt(n, path, "interval_boxes", &v)) c->interval_boxes = static_cast<int>(v);
+  read_count("interval_boxes", &c->interval_boxes);
   if (double g = 0.0; r.ReadDouble(n, path, "interval_gap", &g)) c->interval_gap = g;
   if (r.Has(n, "declared")) {
     const std::string p = path + ".declared";
