@@ -1,14 +1,13 @@
 // The closed loop of Theorem 1 written on error coordinates, as templates on the scalar type so
 // that one text serves double (set-sampled evidence, tests), forward-mode duals (alpha' along
-// the flow) and intervals (interval evidence, certify/enclosure.h):
+// the flow, the steepest directions of set-sampled evidence) and affine forms (interval
+// evidence, certify/enclosure.h):
 //   RegionPointT   one point of the certified region: error coordinates (packed as
 //                  ErrorCoordinates::Packed), e_p, reference values, disturbance values;
 //   ErrorDynamicsAt  the 23-number state with those coordinates and its rate x', in a form whose
 //                  algebra cancels (the coordinates are used as given, never recomputed);
-//   FlowT          x' = f(x) of the paper's plant (1)-(2) with the controller's own model and the
-//                  law (8)-(28) at any state: the ideal closed loop the theorem is about;
-//   RatesAtT       alpha_1', alpha_2', zeta, thetabar, Y at the point: the law evaluated on
-//                  Dual<T, 1> seeded with (x, x') and the reference with its derivatives.
+//   RatesAtT       alpha_1', alpha_2', Psi, Y at the point: (15) and (22) on Dual<T, 1>, every
+//                  input seeded with its rate from the error dynamics.
 // The position p_r does not enter (the plant and the law depend on p - p_r only), so p_r = 0.
 #pragma once
 
@@ -177,43 +176,6 @@ ErrorDynamicsT<T> ErrorDynamicsAt(const control::DobDscGains& k, const model::Ai
   f.template segment<3>(17) = k.L1.cast<T>().cwiseProduct(G - RF_m - d_hat) + Phi_e1;
   f.template segment<3>(20) = -k.L2.cast<T>().cwiseProduct(ang) + e3;
   return out;
-}
-
-/// The law's terms at a state (no noise).
-template <typename T>
-control::DobDscTerms<T> TermsAtT(const control::DobDscGains& k, const model::Airframe& airframe,
-                                 const LoopStateT<T>& x, const scenario::ReferenceSampleT<T>& r) {
-  return control::ComputeDobDscTerms<T>(
-      k, airframe, Vec3T<T>(x.template segment<3>(0)), Vec3T<T>(x.template segment<3>(3)),
-      Vec3T<T>(x.template segment<3>(6)), Vec3T<T>(x.template segment<3>(9)), r,
-      Eigen::Matrix<T, 11, 1>(x.template segment<11>(12)));
-}
-
-/// x' of the ideal loop: p'' = R(q) F/m + d - G (1), q'' = J^-1 C(q') + J^-1 tau + tau_d (2),
-/// controller states from (11), (16), (28); the plant is the controller's model `airframe`.
-template <typename T>
-LoopStateT<T> FlowT(const control::DobDscGains& k, const model::Airframe& airframe,
-                    const LoopStateT<T>& x, const scenario::ReferenceSampleT<T>& r,
-                    const Vec3T<T>& d, const Vec3T<T>& tau_d) {
-  const control::DobDscTerms<T> o = TermsAtT<T>(k, airframe, x, r);
-  using std::cos;
-  using std::sin;
-  const T c_phi = cos(x[6]), s_phi = sin(x[6]), c_theta = cos(x[7]), s_theta = sin(x[7]);
-  const T c_psi = cos(x[8]), s_psi = sin(x[8]);
-  const Vec3T<T> R(c_psi * s_theta * c_phi + s_psi * s_phi, s_psi * s_theta * c_phi - c_psi * s_phi,
-                   c_theta * c_phi);  // model::ThrustDirection
-  LoopStateT<T> f;
-  f.template segment<3>(0) = x.template segment<3>(3);
-  f.template segment<3>(3) = R * (o.F / airframe.m) + d - Vec3T<T>(T(0.0), T(0.0), T(airframe.g));
-  const Vec3T<T> q_dot = x.template segment<3>(9);
-  f.template segment<3>(6) = q_dot;
-  f.template segment<3>(9) =
-      (model::Gyroscopic<T>(airframe.J, q_dot) + o.tau).cwiseQuotient(airframe.J.cast<T>()) + tau_d;
-  f.template segment<2>(12) = o.alphabar1_dot;
-  f.template segment<3>(14) = o.alphabar2_dot;
-  f.template segment<3>(17) = o.rho1_dot;
-  f.template segment<3>(20) = o.rho2_dot;
-  return f;
 }
 
 /// alpha_1', alpha_2' and the state-dependent factors of Theorem 1 at one point.
