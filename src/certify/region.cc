@@ -81,7 +81,8 @@ CertifiedRegion RegionOf(const control::DobDscGains& gains, const model::Airfram
                          const std::vector<scenario::Scenario>& scenarios, double mu_2) {
   CertifiedRegion region;
   region.mu_2 = mu_2;
-  const double r = std::sqrt(2.0 * mu_2);
+  // Rounded up: the e_p box must contain the invariant one.
+  const double r = RoundUp(std::sqrt(RoundUp(2.0 * mu_2)));
   Eigen::Vector3d e0 = Eigen::Vector3d::Zero();
   for (std::size_t k = 0; k < scenarios.size(); ++k) {
     ScenarioSpan span = SpanOf(gains, airframe, scenarios[k]);
