@@ -125,8 +125,11 @@ ordered_json RegionJson(const CertifiedRegion& r) {
 
 }  // namespace
 
-std::string StrengthOf(const std::string& verdict, Evidence evidence) {
+std::string StrengthOf(const std::string& verdict, Evidence evidence, Mode mode) {
   if (verdict != "certified") return "none";
+  // The paper's conditions are not a sound proof (they bound e_2^T Y w_2 as if Y = I): at
+  // most "the paper's conditions hold", whatever the evidence.
+  if (mode == Mode::kPaper) return "paper_conditions";
   switch (evidence) {
     case Evidence::kInterval: return "proved";
     case Evidence::kSetSampled: return "sampled";
@@ -151,6 +154,11 @@ std::string StatementOf(const Certificate& c) {
     return "CERTIFIED ON SAMPLED EVIDENCE, NOT PROVED (the suprema are sampled lower estimates "
            "raised by a 5% safety margin; a point of the region may still exceed them): " +
            what + region;
+  }
+  if (c.strength == "paper_conditions") {
+    return "THE PAPER'S CONDITIONS HOLD, NOT A PROOF (paper mode: (32)-(33) bound e_2^T Y w_2 as "
+           "if Y = I, which the strict mode corrects; " + std::string(ToString(c.evidence)) +
+           " evidence): " + what + region;
   }
   if (c.strength == "trajectory") {
     return "CERTIFIED ON TRAJECTORY EVIDENCE ONLY (the suprema are the largest values along "
@@ -608,8 +616,8 @@ CheckResult CheckCertificateJson(const std::string& text) {
   const json& claim = Get(j, "", "claim");
   const json& strength = Get(claim, "claim.", "strength");
   if (!strength.is_string()) Malformed("claim.strength", "expected a string");
-  if (strength.get<std::string>() != StrengthOf(verdict, evidence)) {
-    mismatch("claim.strength", strength.get<std::string>(), StrengthOf(verdict, evidence));
+  if (strength.get<std::string>() != StrengthOf(verdict, evidence, mode)) {
+    mismatch("claim.strength", strength.get<std::string>(), StrengthOf(verdict, evidence, mode));
   }
   res.consistent = res.mismatches.empty();
   res.verdict = verdict;

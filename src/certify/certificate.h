@@ -76,8 +76,10 @@ struct Certificate {
   std::string version;
 };
 
-/// "proved" | "sampled" | "trajectory" for a certified verdict on that evidence, else "none".
-[[nodiscard]] std::string StrengthOf(const std::string& verdict, Evidence evidence);
+/// For a certified verdict: "proved" (strict mode, interval evidence), "sampled" (strict,
+/// set-sampled), "trajectory" (strict, trajectory), "paper_conditions" (paper mode, any
+/// evidence: the paper's conditions are not a sound proof); else "none".
+[[nodiscard]] std::string StrengthOf(const std::string& verdict, Evidence evidence, Mode mode);
 /// The claim in words: what holds, on what evidence, for which region.
 [[nodiscard]] std::string StatementOf(const Certificate& c);
 

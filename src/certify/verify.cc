@@ -409,7 +409,7 @@ Certificate Verify(const VerifyInput& in) {
       c.undecided = true;
     }
   }
-  c.strength = StrengthOf(c.verdict, c.evidence);
+  c.strength = StrengthOf(c.verdict, c.evidence, c.mode);
   c.statement = StatementOf(c);
   if (const Condition* f = c.theorem.FirstFailure()) {
     c.explanation = FailureText(c, *f);

@@ -356,6 +356,8 @@ struct Builder {
                                  : strength == "sampled" ? "certified on sampled evidence, not proved "
                                  : strength == "trajectory"
                                      ? "certified on trajectory evidence only, not proved "
+                                 : strength == "paper_conditions"
+                                     ? "the paper's conditions hold (paper mode), not a proof "
                                      : "certified ";
         f.push_back({{"Theorem 1", Mark::kGood,
                       what + how + ": ||p - p_r|| is ultimately below " +

@@ -320,6 +320,18 @@ TEST(VerifyInterval, HoverProblemIsProvedOnIntervalEvidence) {
   EXPECT_NE(c.statement.find("PROVED"), std::string::npos);
   const CheckResult check = CheckCertificateJson(CertificateJson(c));
   EXPECT_TRUE(check.consistent) << (check.mismatches.empty() ? "" : check.mismatches[0]);
+  // The paper's conditions are not a sound proof: paper mode never says "proved".
+  in.options.mode = Mode::kPaper;
+  const Certificate paper = Verify(in);
+  EXPECT_NE(paper.strength, "proved");
+  if (paper.verdict == "certified") {
+    EXPECT_EQ(paper.strength, "paper_conditions");
+  }
+  nlohmann::json j = nlohmann::json::parse(CertificateJson(paper));
+  if (paper.verdict == "certified") {
+    j["claim"]["strength"] = "proved";
+    EXPECT_FALSE(CheckCertificateJson(j.dump()).consistent);
+  }
 }
 
 TEST(VerifyInterval, PlantedMissedPeakIsCaughtByIntervalsAndFlaggedOnSampledEvidence) {
