@@ -27,11 +27,10 @@
 // invalid (NaN), and the enclosure treats it as unbounded.
 #pragma once
 
+#include <Eigen/Core>
 #include <array>
 #include <cmath>
 #include <limits>
-
-#include <Eigen/Core>
 
 #include "certify/interval.h"
 
@@ -66,7 +65,8 @@ struct Affine {
   /// ||a_ball||_2 rounded up.
   [[nodiscard]] double BallPart() const {
     double s = 0.0;
-    for (int i = 0; i < B; ++i) s += a[static_cast<std::size_t>(i)] * a[static_cast<std::size_t>(i)];
+    for (int i = 0; i < B; ++i)
+      s += a[static_cast<std::size_t>(i)] * a[static_cast<std::size_t>(i)];
     return RoundUp(std::sqrt(Raise(s)));
   }
   /// sum_{i >= B} |a_i| rounded up.
@@ -110,7 +110,8 @@ struct Affine {
   friend Affine operator-(const Affine& x) {
     Affine r;
     r.c = -x.c;
-    for (int i = 0; i < N; ++i) r.a[static_cast<std::size_t>(i)] = -x.a[static_cast<std::size_t>(i)];
+    for (int i = 0; i < N; ++i)
+      r.a[static_cast<std::size_t>(i)] = -x.a[static_cast<std::size_t>(i)];
     r.e = x.e;
     return r;
   }
@@ -141,8 +142,9 @@ struct Affine {
     const double shift = dot / 2.0;
     const double quad = Raise(nx * ny / 2.0 + nx * oy + ox * ny + ox * oy);
     // Rounding: c (one product, then the shift), a_i (two products and a sum), the dot product.
-    const double round = kU * (std::abs(r.c) + 3.0 * (std::abs(x.c) * y.L1() + std::abs(y.c) * x.L1()) +
-                               2.0 * std::abs(r.c + shift) + (B + 2) * dot_mag);
+    const double round =
+        kU * (std::abs(r.c) + 3.0 * (std::abs(x.c) * y.L1() + std::abs(y.c) * x.L1()) +
+              2.0 * std::abs(r.c + shift) + (B + 2) * dot_mag);
     r.c = r.c + shift;
     r.e = Raise(std::abs(x.c) * y.e + std::abs(y.c) * x.e + quad + round + kTiny);
     return r.Checked();
@@ -189,7 +191,10 @@ struct Affine {
 
   /// f(x) = f(c) + f'(c) (x - c) + f''(xi) (x - c)^2 / 2 with F0 = f(c), F1 = f'(c) and
   /// F2 = f'' over the range of x, all enclosures.
-  static Affine Taylor(const Affine& x, const Interval& F0, const Interval& F1, const Interval& F2) {
+  static Affine Taylor(const Affine& x,
+                       const Interval& F0,
+                       const Interval& F1,
+                       const Interval& F2) {
     if (!F0.IsValid() || !F1.IsValid() || !F2.IsValid() || !std::isfinite(F0.lo) ||
         !std::isfinite(F0.hi) || !std::isfinite(F1.lo) || !std::isfinite(F1.hi) ||
         !std::isfinite(F2.lo) || !std::isfinite(F2.hi)) {
@@ -230,7 +235,8 @@ struct Affine {
     if (!X.IsValid() || !(X.lo > 0.0)) return Invalid();
     const Interval C(x.c);
     const Interval sc = certify::sqrt(C), sX = certify::sqrt(X);
-    return Taylor(x, sc, Interval(1.0) / (Interval(2.0) * sc), -(Interval(1.0) / (Interval(4.0) * X * sX)));
+    return Taylor(
+        x, sc, Interval(1.0) / (Interval(2.0) * sc), -(Interval(1.0) / (Interval(4.0) * X * sX)));
   }
   friend Affine sin(const Affine& x) {
     const Interval X = x.Range(), C(x.c);
@@ -248,7 +254,7 @@ struct Affine {
   }
 
  private:
-  static constexpr double kU = 0x1p-53;        // unit roundoff
+  static constexpr double kU = 0x1p-53;       // unit roundoff
   static constexpr double kTiny = 0x1p-1022;  // covers underflow of the roundings (N * 2^-1074)
   Affine Checked() const { return IsValid() ? *this : Invalid(); }
 };

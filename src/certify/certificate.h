@@ -1,6 +1,7 @@
 // Certificate: the verdict of `quadtune verify` with every constant, its evidence and the
-// margin of every condition of Theorem 1 (shared/design/certification.md), as certificate.json;
-// and the re-check of a certificate's algebra from its recorded constants (check-certificate).
+// margin of every condition of Theorem 1 (README "Certificates", docs/interval-evidence.md),
+// as certificate.json; and the re-check of a certificate's algebra from its recorded constants
+// (check-certificate).
 #pragma once
 
 #include <string>

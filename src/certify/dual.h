@@ -5,10 +5,9 @@
 // the derivative along the flow (alpha' = d alpha/dx x' + d alpha/dt).
 #pragma once
 
+#include <Eigen/Core>
 #include <array>
 #include <cmath>
-
-#include <Eigen/Core>
 
 #include "certify/interval.h"
 

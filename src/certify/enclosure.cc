@@ -1,11 +1,10 @@
 #include "certify/enclosure.h"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <vector>
-
-#include <Eigen/Eigenvalues>
 
 #include "certify/affine.h"
 #include "certify/dual.h"
@@ -16,9 +15,9 @@ namespace quadtune::certify {
 
 namespace {
 
-constexpr int kBall = kPointErrorDims;     // 20
+constexpr int kBall = kPointErrorDims;       // 20
 constexpr int kDims = kBall + 3 + kExoDims;  // 42
-constexpr int kQ = 4;                      // beta_1, beta_2, psi_max, y_max
+constexpr int kQ = 4;                        // beta_1, beta_2, psi_max, y_max
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 template <typename T>
@@ -142,7 +141,9 @@ class Evaluator {
     leaf->unbounded = !eps1.IsValid() || eps1.ContainsZero();
     if (leaf->unbounded) {
       leaf->upper.fill(kInfinity);
-      for (int k = 0; k < kY; ++k) leaf->contribution[static_cast<std::size_t>(k)] = leaf->box[static_cast<std::size_t>(k)].Width();
+      for (int k = 0; k < kY; ++k)
+        leaf->contribution[static_cast<std::size_t>(k)] =
+            leaf->box[static_cast<std::size_t>(k)].Width();
       return;
     }
     auto contribute = [&](const Aff& x, double weight) {
@@ -175,8 +176,8 @@ class Evaluator {
       contribute(x, weight);
       return x.Range().hi;
     };
-    const double w[kQ] = {1.0 / weights_[0], 1.0 / weights_[1], 1.0 / weights_[2],
-                          1.0 / weights_[3]};
+    const double w[kQ] = {
+        1.0 / weights_[0], 1.0 / weights_[1], 1.0 / weights_[2], 1.0 / weights_[3]};
     const Aff r1[2] = {f.alpha1_dot[0], f.alpha1_dot[1]};
     const Aff r2[3] = {f.alpha2_dot[0], f.alpha2_dot[1], f.alpha2_dot[2]};
     leaf->upper[0] = vector_bound(r1, 2, w[0]);
@@ -194,9 +195,12 @@ class Evaluator {
 
 }  // namespace
 
-bool RegionPointQuantities(const control::DobDscGains& gains, const model::Airframe& airframe,
-                           const double coords[20], const Eigen::Vector3d& e_p,
-                           const double exo[kExoDims], double out[4]) {
+bool RegionPointQuantities(const control::DobDscGains& gains,
+                           const model::Airframe& airframe,
+                           const double coords[20],
+                           const Eigen::Vector3d& e_p,
+                           const double exo[kExoDims],
+                           double out[4]) {
   std::array<double, kDims> u{};
   for (int i = 0; i < kBall; ++i) u[static_cast<std::size_t>(i)] = coords[i];
   for (int i = 0; i < 3; ++i) u[static_cast<std::size_t>(kBall + i)] = e_p[i];
@@ -213,9 +217,13 @@ bool RegionPointQuantities(const control::DobDscGains& gains, const model::Airfr
   return true;
 }
 
-EnclosureResult EncloseSuprema(const control::DobDscGains& gains, const model::Airframe& airframe,
-                               const CertifiedRegion& region, double lower_beta_1,
-                               double lower_beta_2, double lower_psi_max, double lower_y_max,
+EnclosureResult EncloseSuprema(const control::DobDscGains& gains,
+                               const model::Airframe& airframe,
+                               const CertifiedRegion& region,
+                               double lower_beta_1,
+                               double lower_beta_2,
+                               double lower_psi_max,
+                               double lower_y_max,
                                const EnclosureOptions& options) {
   const double r = RoundUp(std::sqrt(RoundUp(2.0 * region.mu_2)));
   Evaluator eval(gains, airframe, r);
@@ -223,7 +231,8 @@ EnclosureResult EncloseSuprema(const control::DobDscGains& gains, const model::A
   // Contributions are weighed by the size of each quantity, so that a dimension that widens
   // beta_2 by 1% counts as much as one that widens y_max by 1%.
   std::array<double, kQ> scale{};
-  for (int q = 0; q < kQ; ++q) scale[static_cast<std::size_t>(q)] = std::max(lower[static_cast<std::size_t>(q)], 1e-12);
+  for (int q = 0; q < kQ; ++q)
+    scale[static_cast<std::size_t>(q)] = std::max(lower[static_cast<std::size_t>(q)], 1e-12);
   eval.SetWeights(scale);
   Leaf root;
   for (int i = 0; i < 3; ++i) {

@@ -26,8 +26,8 @@
 namespace quadtune::certify {
 
 struct EnclosureOptions {
-  int max_boxes = 4000;      ///< Box budget (boxes evaluated, root included), >= 1.
-  double rel_gap = 1e-3;     ///< Stop when every upper bound is within this of its lower bound.
+  int max_boxes = 4000;   ///< Box budget (boxes evaluated, root included), >= 1.
+  double rel_gap = 1e-3;  ///< Stop when every upper bound is within this of its lower bound.
 };
 
 /// An enclosure [lower, upper] of one supremum: upper is proved, lower is a value attained.
@@ -39,23 +39,29 @@ struct EnclosedSupremum {
 
 struct EnclosureResult {
   EnclosedSupremum beta_1, beta_2, psi_max, y_max;
-  std::int64_t boxes = 0;         ///< Boxes evaluated.
-  std::int64_t pruned = 0;        ///< Boxes discarded (outside the ball).
+  std::int64_t boxes = 0;            ///< Boxes evaluated.
+  std::int64_t pruned = 0;           ///< Boxes discarded (outside the ball).
   std::int64_t unbounded_boxes = 0;  ///< Leaves where zeta may vanish or the evaluation overflowed.
-  bool converged = false;         ///< Every gap within rel_gap.
+  bool converged = false;            ///< Every gap within rel_gap.
 };
 
 /// Lower bounds (attained values) are passed in; they only steer the search and set the gaps.
 [[nodiscard]] EnclosureResult EncloseSuprema(const control::DobDscGains& gains,
                                              const model::Airframe& airframe,
-                                             const CertifiedRegion& region, double lower_beta_1,
-                                             double lower_beta_2, double lower_psi_max,
-                                             double lower_y_max, const EnclosureOptions& options);
+                                             const CertifiedRegion& region,
+                                             double lower_beta_1,
+                                             double lower_beta_2,
+                                             double lower_psi_max,
+                                             double lower_y_max,
+                                             const EnclosureOptions& options);
 
 /// The four quantities at one point of the region by the same templates in double (tests, and
 /// the sampled evidence's box points): [||alpha_1'||, ||alpha_2'||, psi, y]; false where zeta = 0.
-bool RegionPointQuantities(const control::DobDscGains& gains, const model::Airframe& airframe,
-                           const double coords[20], const Eigen::Vector3d& e_p,
-                           const double exo[kExoDims], double out[4]);
+bool RegionPointQuantities(const control::DobDscGains& gains,
+                           const model::Airframe& airframe,
+                           const double coords[20],
+                           const Eigen::Vector3d& e_p,
+                           const double exo[kExoDims],
+                           double out[4]);
 
 }  // namespace quadtune::certify

@@ -11,9 +11,8 @@
 // The position p_r does not enter (the plant and the law depend on p - p_r only), so p_r = 0.
 #pragma once
 
-#include <array>
-
 #include <Eigen/Core>
+#include <array>
 
 #include "certify/dual.h"
 #include "control/dob_dsc_controller.h"
@@ -34,8 +33,8 @@ template <typename T>
 struct RegionPointT {
   std::array<T, kPointErrorDims> c{};  ///< e1, e2, e3, w1, w2, dtilde, tautilde (Packed order).
   Vec3T<T> e_p = Vec3T<T>::Constant(T(0.0));  ///< p - p_r [m].
-  scenario::ReferenceSampleT<T> r{};  ///< r.p unused (0); v, a, j; psi and its derivatives.
-  Vec3T<T> d = Vec3T<T>::Constant(T(0.0));      ///< d [m/s^2].
+  scenario::ReferenceSampleT<T> r{};          ///< r.p unused (0); v, a, j; psi and its derivatives.
+  Vec3T<T> d = Vec3T<T>::Constant(T(0.0));    ///< d [m/s^2].
   Vec3T<T> tau_d = Vec3T<T>::Constant(T(0.0));  ///< tau_d [rad/s^2].
 };
 
@@ -43,9 +42,17 @@ struct RegionPointT {
 ///   f_1 of (12), eps_1 = -k13 e_13 - f_13 - dhat_3,
 ///   alpha_12 = (-k11 e_11 - f_11 - dhat_1 c_psi - dhat_2 s_psi) / zeta.
 template <typename T>
-void ZetaAlpha12(const control::DobDscGains& k, const model::Airframe& airframe,
-                 const Vec3T<T>& e1, const Vec3T<T>& e_p_dot, const Vec3T<T>& d_hat, const T& cp,
-                 const T& sp, const Vec3T<T>& a_r, T* f12, T* zeta, T* alpha12) {
+void ZetaAlpha12(const control::DobDscGains& k,
+                 const model::Airframe& airframe,
+                 const Vec3T<T>& e1,
+                 const Vec3T<T>& e_p_dot,
+                 const Vec3T<T>& d_hat,
+                 const T& cp,
+                 const T& sp,
+                 const Vec3T<T>& a_r,
+                 T* f12,
+                 T* zeta,
+                 T* alpha12) {
   const T ax = k.Gamma_p[0] * e_p_dot[0] - a_r[0];
   const T ay = k.Gamma_p[1] * e_p_dot[1] - a_r[1];
   const T f11 = cp * ax + sp * ay;
@@ -57,16 +64,28 @@ void ZetaAlpha12(const control::DobDscGains& k, const model::Airframe& airframe,
 
 /// alpha_11 of (15): (-k12 e_12 - f_12 - dhat_1 s_psi + dhat_2 c_psi) / (zeta Sq_theta).
 template <typename T>
-T Alpha11(const control::DobDscGains& k, const Vec3T<T>& e1, const Vec3T<T>& d_hat, const T& cp,
-          const T& sp, const T& f12, const T& zeta, const T& Sq_theta) {
+T Alpha11(const control::DobDscGains& k,
+          const Vec3T<T>& e1,
+          const Vec3T<T>& d_hat,
+          const T& cp,
+          const T& sp,
+          const T& f12,
+          const T& zeta,
+          const T& Sq_theta) {
   return (-k.K1[1] * e1[1] - f12 - d_hat[0] * sp + d_hat[1] * cp) / (zeta * Sq_theta);
 }
 
 /// alpha_2 of (22) with alphabar_1' = -Gamma_1^-1 w_1 (11):
 ///   Y^-1 (-K_2 e_2 - [Gamma_1^-1 w_1; -psi_r'] - [e_12 zeta Sq_theta; e_11 zeta; 0]).
 template <typename T>
-Vec3T<T> Alpha2(const control::DobDscGains& k, const Vec3T<T>& e1, const Vec3T<T>& e2,
-                const T& w11, const T& w12, const T& zeta, const T& Sq_theta, const Vec3T<T>& Y,
+Vec3T<T> Alpha2(const control::DobDscGains& k,
+                const Vec3T<T>& e1,
+                const Vec3T<T>& e2,
+                const T& w11,
+                const T& w12,
+                const T& zeta,
+                const T& Sq_theta,
+                const Vec3T<T>& Y,
                 const T& psi_r_dot) {
   return Vec3T<T>((-k.K2[0] * e2[0] - w11 / k.Gamma1[0] - e1[1] * zeta * Sq_theta) / Y[0],
                   (-k.K2[1] * e2[1] - w12 / k.Gamma1[1] - e1[0] * zeta) / Y[1],
@@ -82,7 +101,7 @@ struct ErrorDynamicsT {
   T eps1;               ///< eps_1 of (15) (= zeta where it is not 0).
   T phibar, thetabar, Sq_theta, f12;
   Vec3T<T> Y, Phi_e1, e_p_dot, d_hat;
-  T cp, sp;             ///< cos psi, sin psi.
+  T cp, sp;  ///< cos psi, sin psi.
 };
 
 /// The state whose error coordinates are those of `pt` (undoing (8)-(11), (15), (16), (22),
@@ -104,7 +123,8 @@ struct ErrorDynamicsT {
 ///   rho_1 = dhat - L_1 p';  rho_1' = L_1 (G - R F/m - dhat) + Phi e_1                (16)
 ///   rho_2 = tauhat - L_2 q';  rho_2' = -L_2 (-K_3 e_3 + alphabar_2' - Y e_2) + e_3   (28)
 template <typename T>
-ErrorDynamicsT<T> ErrorDynamicsAt(const control::DobDscGains& k, const model::Airframe& airframe,
+ErrorDynamicsT<T> ErrorDynamicsAt(const control::DobDscGains& k,
+                                  const model::Airframe& airframe,
                                   const RegionPointT<T>& pt) {
   using std::atan;
   using std::cos;
@@ -148,9 +168,11 @@ ErrorDynamicsT<T> ErrorDynamicsAt(const control::DobDscGains& k, const model::Ai
   const Vec3T<T> alphabar2 = alpha2 + w2;
   const Vec3T<T> ab2_dot(-w2[0] / k.Gamma2[0], -w2[1] / k.Gamma2[1], -w2[2] / k.Gamma2[2]);
   const Vec3T<T> q_dot = e3 + alphabar2;
-  // Accelerations: R(q) F/m = zeta [..] and J^-1 (C + tau) = -K_3 e_3 - tauhat + alphabar_2' - Y e_2.
+  // Accelerations: R(q) F/m = zeta [..] and J^-1 (C + tau) = -K_3 e_3 - tauhat + alphabar_2' - Y
+  // e_2.
   const Vec3T<T> RF_m(zeta * (cp * thetabar + sp * phibar * Sq_theta),
-                      zeta * (sp * thetabar - cp * phibar * Sq_theta), zeta);
+                      zeta * (sp * thetabar - cp * phibar * Sq_theta),
+                      zeta);
   const Vec3T<T> G(T(0.0), T(0.0), T(airframe.g));
   const Vec3T<T> ang = -k.K3.cast<T>().cwiseProduct(e3) + ab2_dot - Y.cwiseProduct(e2);
   LoopStateT<T>& x = out.x;
@@ -199,7 +221,8 @@ struct RatesT {
 /// enclosure does not have to cancel them). Same values as the law differentiated at the state
 /// (tests/certify/interval_test.cc).
 template <typename T>
-RatesT<T> RatesAtT(const control::DobDscGains& k, const model::Airframe& airframe,
+RatesT<T> RatesAtT(const control::DobDscGains& k,
+                   const model::Airframe& airframe,
                    const RegionPointT<T>& pt) {
   using F = Dual<T, 1>;
   using V3F = Vec3T<F>;
@@ -217,8 +240,8 @@ RatesT<T> RatesAtT(const control::DobDscGains& k, const model::Airframe& airfram
   // psi' = q'_3 = e_33 + w_23 + alpha_23, alpha_23 = -k23 e_23 + psi_r' (22).
   const T psi_rate = e3[2] + w2[2] - k.K2[2] * e2[2] + pt.r.psi_dot;
   // Y_1 q'_1 and Y_2 q'_2 with Y alpha_2 = numerator of (22) written out (no Y * (n / Y)).
-  const T phibar_rate = s.Y[0] * (e3[0] + w2[0]) - k.K2[0] * e2[0] - w11 / k.Gamma1[0] -
-                        e1[1] * zeta0 * s.Sq_theta;
+  const T phibar_rate =
+      s.Y[0] * (e3[0] + w2[0]) - k.K2[0] * e2[0] - w11 / k.Gamma1[0] - e1[1] * zeta0 * s.Sq_theta;
   const T thetabar_rate =
       s.Y[1] * (e3[1] + w2[1]) - k.K2[1] * e2[1] - w12 / k.Gamma1[1] - e1[0] * zeta0;
   // Phi dtilde.
@@ -227,21 +250,20 @@ RatesT<T> RatesAtT(const control::DobDscGains& k, const model::Airframe& airfram
   //        zeta Sq_theta (e_21 + w_11) - k12 e_12 + (Phi dtilde)_2, -k13 e_13 + dtilde_3]:
   // (8) differentiated with (1), (15) (Phi^2 = I, Phi R(q) F/m = zeta [thetabar, phibar
   // Sq_theta, 1], zeta alpha_12 and zeta Sq_theta alpha_11 are the numerators of (15)).
-  const Vec3T<T> e1_rate(-psi_rate * e1[1] + zeta0 * (e2[1] + w12) - k.K1[0] * e1[0] + Pd0,
-                         psi_rate * e1[0] + zeta0 * s.Sq_theta * (e2[0] + w11) - k.K1[1] * e1[1] + Pd1,
-                         -k.K1[2] * e1[2] + d_tilde[2]);
+  const Vec3T<T> e1_rate(
+      -psi_rate * e1[1] + zeta0 * (e2[1] + w12) - k.K1[0] * e1[0] + Pd0,
+      psi_rate * e1[0] + zeta0 * s.Sq_theta * (e2[0] + w11) - k.K1[1] * e1[1] + Pd1,
+      -k.K1[2] * e1[2] + d_tilde[2]);
   // e_p'' = Phi' e_1 + Phi e_1' - Gamma_p e_p',  Phi' = psi' [[-s, c, 0], [c, s, 0], [0, 0, 0]].
-  const Vec3T<T> e_p_ddot(
-      psi_rate * (-sp * e1[0] + cp * e1[1]) + cp * e1_rate[0] + sp * e1_rate[1] -
-          k.Gamma_p[0] * s.e_p_dot[0],
-      psi_rate * (cp * e1[0] + sp * e1[1]) + sp * e1_rate[0] - cp * e1_rate[1] -
-          k.Gamma_p[1] * s.e_p_dot[1],
-      e1_rate[2] - k.Gamma_p[2] * s.e_p_dot[2]);
+  const Vec3T<T> e_p_ddot(psi_rate * (-sp * e1[0] + cp * e1[1]) + cp * e1_rate[0] +
+                              sp * e1_rate[1] - k.Gamma_p[0] * s.e_p_dot[0],
+                          psi_rate * (cp * e1[0] + sp * e1[1]) + sp * e1_rate[0] - cp * e1_rate[1] -
+                              k.Gamma_p[1] * s.e_p_dot[1],
+                          e1_rate[2] - k.Gamma_p[2] * s.e_p_dot[2]);
   // e_2' (the Gamma_1^-1 w_1 terms of Y q' and alphabar_1' cancel).
-  const T e2_rates[3] = {
-      s.Y[0] * (e3[0] + w2[0]) - k.K2[0] * e2[0] - e1[1] * zeta0 * s.Sq_theta,
-      s.Y[1] * (e3[1] + w2[1]) - k.K2[1] * e2[1] - e1[0] * zeta0,
-      e3[2] - k.K2[2] * e2[2] + w2[2]};
+  const T e2_rates[3] = {s.Y[0] * (e3[0] + w2[0]) - k.K2[0] * e2[0] - e1[1] * zeta0 * s.Sq_theta,
+                         s.Y[1] * (e3[1] + w2[1]) - k.K2[1] * e2[1] - e1[0] * zeta0,
+                         e3[2] - k.K2[2] * e2[2] + w2[2]};
   // Inputs with their rates.
   const F Psi = seed(s.x[8], psi_rate);
   using std::cos;

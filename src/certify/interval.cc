@@ -1,8 +1,8 @@
 #include "certify/interval.h"
 
-#include <numbers>
-
 #include <mpfr.h>
+
+#include <numbers>
 
 namespace quadtune::certify {
 
@@ -19,9 +19,15 @@ double Eval(Fn f, double x, bool up) {
   mpfr_set_d(in, x, MPFR_RNDN);  // exact: x is a double
   const mpfr_rnd_t rnd = up ? MPFR_RNDU : MPFR_RNDD;
   switch (f) {
-    case Fn::kSin: mpfr_sin(out, in, rnd); break;
-    case Fn::kCos: mpfr_cos(out, in, rnd); break;
-    case Fn::kAtan: mpfr_atan(out, in, rnd); break;
+    case Fn::kSin:
+      mpfr_sin(out, in, rnd);
+      break;
+    case Fn::kCos:
+      mpfr_cos(out, in, rnd);
+      break;
+    case Fn::kAtan:
+      mpfr_atan(out, in, rnd);
+      break;
   }
   const double r = mpfr_get_d(out, rnd);  // exact at 53 bits
   mpfr_clear(in);
@@ -47,10 +53,10 @@ Interval Periodic(const Interval& a, Fn f) {
   const double at_max = f == Fn::kCos ? 0.0 : std::numbers::pi / 2.0;
   const double at_min = f == Fn::kCos ? std::numbers::pi : -std::numbers::pi / 2.0;
   // Between critical points the function is monotone: the extremes are at the ends.
-  const double hi = MayContain(a.lo, a.hi, at_max) ? 1.0
-                                                   : std::max(Eval(f, a.lo, true), Eval(f, a.hi, true));
-  const double lo = MayContain(a.lo, a.hi, at_min) ? -1.0
-                                                   : std::min(Eval(f, a.lo, false), Eval(f, a.hi, false));
+  const double hi =
+      MayContain(a.lo, a.hi, at_max) ? 1.0 : std::max(Eval(f, a.lo, true), Eval(f, a.hi, true));
+  const double lo =
+      MayContain(a.lo, a.hi, at_min) ? -1.0 : std::min(Eval(f, a.lo, false), Eval(f, a.hi, false));
   return {std::max(-1.0, lo), std::min(1.0, hi)};
 }
 

@@ -17,11 +17,10 @@
 // This translation unit and its users are compiled with -ffp-contract=off (no fused a*b + c).
 #pragma once
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <limits>
-
-#include <Eigen/Core>
 
 namespace quadtune::certify {
 
@@ -52,8 +51,12 @@ struct Interval {
 };
 
 /// One ulp down / up (identity on infinities of the matching sign; NaN stays NaN).
-inline double RoundDown(double x) { return std::nextafter(x, -std::numeric_limits<double>::infinity()); }
-inline double RoundUp(double x) { return std::nextafter(x, std::numeric_limits<double>::infinity()); }
+inline double RoundDown(double x) {
+  return std::nextafter(x, -std::numeric_limits<double>::infinity());
+}
+inline double RoundUp(double x) {
+  return std::nextafter(x, std::numeric_limits<double>::infinity());
+}
 
 /// Exactly 0 or exactly 1: operations with them are exact (no widening), which keeps the many
 /// zero partials of the forward-mode types exact and cheap.
@@ -94,8 +97,7 @@ inline Interval operator*(const Interval& a, const Interval& b) {
   const double p1 = a.lo * b.lo, p2 = a.lo * b.hi, p3 = a.hi * b.lo, p4 = a.hi * b.hi;
   // 0 * inf is NaN: an end with an infinite factor against a zero one is the whole line.
   if (std::isnan(p1) || std::isnan(p2) || std::isnan(p3) || std::isnan(p4)) {
-    return (a.IsValid() && b.IsValid()) ? Interval::Entire()
-                                        : Interval(std::nan(""), std::nan(""));
+    return (a.IsValid() && b.IsValid()) ? Interval::Entire() : Interval(std::nan(""), std::nan(""));
   }
   return {RoundDown(std::min({p1, p2, p3, p4})), RoundUp(std::max({p1, p2, p3, p4}))};
 }

@@ -1,7 +1,8 @@
 // CertifyOptions: the `certify:` section of a problem file -- how `quadtune verify` checks
-// Theorem 1 of [HaPark2022] (shared/design/certification.md): which form of the conditions,
-// which evidence for the suprema, the mu_2 search range, sample counts, seed, and declared
-// disturbance/reference bounds that override the ones computed from the scenario formulas.
+// Theorem 1 of [HaPark2022] (README "Certificates", docs/interval-evidence.md): which form of
+// the conditions, which evidence for the suprema, the mu_2 search range, sample counts, seed,
+// and declared disturbance/reference bounds that override the ones computed from the scenario
+// formulas.
 #pragma once
 
 #include <cstdint>

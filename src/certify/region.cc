@@ -48,14 +48,30 @@ std::string Fmt(const char* format, double a, double b = 0.0, double c = 0.0) {
 }  // namespace
 
 const std::array<std::string, kExoDims>& ExoNames() {
-  static const std::array<std::string, kExoDims> names = {
-      "v_x",   "v_y",       "v_z",      "a_x",       "a_y", "a_z", "j_x",
-      "j_y",   "j_z",       "psi",      "psi_dot",   "psi_ddot",  "psi_dddot",
-      "d_x",   "d_y",       "d_z",      "tau_d_x",   "tau_d_y",   "tau_d_z"};
+  static const std::array<std::string, kExoDims> names = {"v_x",
+                                                          "v_y",
+                                                          "v_z",
+                                                          "a_x",
+                                                          "a_y",
+                                                          "a_z",
+                                                          "j_x",
+                                                          "j_y",
+                                                          "j_z",
+                                                          "psi",
+                                                          "psi_dot",
+                                                          "psi_ddot",
+                                                          "psi_dddot",
+                                                          "d_x",
+                                                          "d_y",
+                                                          "d_z",
+                                                          "tau_d_x",
+                                                          "tau_d_y",
+                                                          "tau_d_z"};
   return names;
 }
 
-ScenarioSpan SpanOf(const control::DobDscGains& gains, const model::Airframe& airframe,
+ScenarioSpan SpanOf(const control::DobDscGains& gains,
+                    const model::Airframe& airframe,
                     const scenario::Scenario& s) {
   ScenarioSpan span;
   span.name = s.name;
@@ -77,8 +93,10 @@ ScenarioSpan SpanOf(const control::DobDscGains& gains, const model::Airframe& ai
   return span;
 }
 
-CertifiedRegion RegionOf(const control::DobDscGains& gains, const model::Airframe& airframe,
-                         const std::vector<scenario::Scenario>& scenarios, double mu_2) {
+CertifiedRegion RegionOf(const control::DobDscGains& gains,
+                         const model::Airframe& airframe,
+                         const std::vector<scenario::Scenario>& scenarios,
+                         double mu_2) {
   CertifiedRegion region;
   region.mu_2 = mu_2;
   // Rounded up: the e_p box must contain the invariant one.
@@ -107,16 +125,21 @@ std::vector<std::string> CertifiedRegion::Outside() const {
       const auto u = static_cast<std::size_t>(i);
       if (!exo[u].Contains(s.exo[u])) {
         out.push_back("scenario " + s.name + ": " + names[u] +
-                      Fmt(" spans [%.9g, %.9g], outside the region's [%.9g, ", s.exo[u].lo,
-                          s.exo[u].hi, exo[u].lo) +
+                      Fmt(" spans [%.9g, %.9g], outside the region's [%.9g, ",
+                          s.exo[u].lo,
+                          s.exo[u].hi,
+                          exo[u].lo) +
                       Fmt("%.9g]", exo[u].hi));
       }
     }
     for (int i = 0; i < 3; ++i) {
       if (!(s.e_p0_abs[i] <= e_p_box[i])) {
-        out.push_back("scenario " + s.name + Fmt(": |e_p(0)| on axis %.0f is %.9g m, above the "
-                                                 "region's box %.9g m",
-                                                 i, s.e_p0_abs[i], e_p_box[i]));
+        out.push_back("scenario " + s.name +
+                      Fmt(": |e_p(0)| on axis %.0f is %.9g m, above the "
+                          "region's box %.9g m",
+                          i,
+                          s.e_p0_abs[i],
+                          e_p_box[i]));
       }
     }
     if (!(s.V_T0 <= mu_2)) {
@@ -136,15 +159,18 @@ std::vector<std::string> CertifiedRegion::Outside() const {
 std::string CertifiedRegion::Describe() const {
   std::string s = Fmt("every initial state with V_T(0) <= mu_2 = %.6g and |e_p,i(0)| <= "
                       "(%.6g, %.6g, ",
-                      mu_2, e_p_box[0], e_p_box[1]) +
+                      mu_2,
+                      e_p_box[0],
+                      e_p_box[1]) +
                   Fmt("%.6g) m; every reference whose derivatives lie in", e_p_box[2]);
   const auto& names = ExoNames();
   std::string ref, dist;
   for (int i = 0; i < kExoDims; ++i) {
     const auto u = static_cast<std::size_t>(i);
     std::string& into = i < 13 ? ref : dist;
-    into += " " + names[u] + (exo[u].Degenerate() ? Fmt(" = %.6g", exo[u].lo)
-                                                  : Fmt(" in [%.6g, %.6g]", exo[u].lo, exo[u].hi));
+    into += " " + names[u] +
+            (exo[u].Degenerate() ? Fmt(" = %.6g", exo[u].lo)
+                                 : Fmt(" in [%.6g, %.6g]", exo[u].lo, exo[u].hi));
     into += ",";
   }
   s += ref + " and every disturbance whose values lie in" + dist;

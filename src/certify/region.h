@@ -16,11 +16,10 @@
 // every scenario's reference and disturbance lie in them for all t.
 #pragma once
 
+#include <Eigen/Core>
 #include <array>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "control/dob_dsc_controller.h"
 #include "scenario/scenario.h"
@@ -49,10 +48,10 @@ struct ScenarioSpan {
 };
 
 struct CertifiedRegion {
-  double mu_2 = 0.0;                               ///< Level of V_T.
+  double mu_2 = 0.0;                                  ///< Level of V_T.
   Eigen::Vector3d e_p_box = Eigen::Vector3d::Zero();  ///< R_i [m].
-  std::array<ValueRange, kExoDims> exo{};          ///< Reference and disturbance values.
-  std::vector<ScenarioSpan> scenarios;             ///< What the problem's scenarios span.
+  std::array<ValueRange, kExoDims> exo{};             ///< Reference and disturbance values.
+  std::vector<ScenarioSpan> scenarios;                ///< What the problem's scenarios span.
 
   /// Every way a scenario leaves the region (empty: all inside).
   [[nodiscard]] std::vector<std::string> Outside() const;

@@ -1,5 +1,5 @@
 // The algebra of Theorem 1 of [HaPark2022] ((31)-(34)) made checkable, in the paper's form and
-// in the sound ("strict") form of shared/design/certification.md. Pure functions of the gains
+// in the sound ("strict") form (README "Certificates"). Pure functions of the gains
 // and the constants: `quadtune verify` uses them to certify and `quadtune check-certificate`
 // to re-check a certificate from its recorded numbers.
 //

@@ -1,6 +1,6 @@
 // Verify(): certify a gain set against Theorem 1 of [HaPark2022] for a problem's airframe,
 // scenarios and disturbance classes: bounds, suprema with evidence, the (mu_2, eps) search,
-// and refutation by simulation. See shared/design/certification.md.
+// and refutation by simulation. See README "Certificates" and docs/interval-evidence.md.
 #pragma once
 
 #include <string>

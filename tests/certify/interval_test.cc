@@ -4,11 +4,11 @@
 // planted problem whose sampled supremum misses the true one is caught.
 #include "certify/interval.h"
 
-#include <cmath>
-#include <numbers>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 #include <nlohmann/json.hpp>
+#include <numbers>
 
 #include "certify/affine.h"
 #include "certify/dual.h"
@@ -100,7 +100,8 @@ T TestFunction(const T x[6]) {
 
 TEST(Affine, EnclosesAComposedFunctionOverTheBallAndTheBox) {
   A6 x[6];
-  const double centre[6] = {0.3, -0.2, 0.1, 0.5, -1.0, 0.7}, radius[6] = {0.4, 0.4, 0.4, 0.3, 0.2, 0.5};
+  const double centre[6] = {0.3, -0.2, 0.1, 0.5, -1.0, 0.7},
+               radius[6] = {0.4, 0.4, 0.4, 0.3, 0.2, 0.5};
   for (int k = 0; k < 6; ++k) {
     x[k] = A6(centre[k]);
     x[k].a[static_cast<std::size_t>(k)] = radius[k];
@@ -222,19 +223,25 @@ TEST(ErrorDynamics, RatesAreTheLawDifferentiatedAlongTheFlow) {
     const double t = 0.53 * static_cast<double>(i);
     const ErrorCoordinates c = RandomCoordinates(100 + i, 0.2);
     LoopState x;
-    ASSERT_TRUE(StateFromErrors(g, a, c, s.reference.Sample(t), s.d.Value(t), s.tau_d.Value(t), &x));
+    ASSERT_TRUE(
+        StateFromErrors(g, a, c, s.reference.Sample(t), s.d.Value(t), s.tau_d.Value(t), &x));
     const PointRates jet = EvaluatePointRates(g, a, loop, t, x);  // ceres::Jet on the law
     const RatesT<double> form = RatesAtT<double>(g, a, PointOf(s, t, c));
     ASSERT_GT(jet.alpha2_dot.norm(), 1.0) << "a trivial alpha_2' would not test anything";
-    EXPECT_LE((form.alpha1_dot - jet.alpha1_dot).norm(), kFormRelTol * std::max(1.0, jet.alpha1_dot.norm())) << i;
-    EXPECT_LE((form.alpha2_dot - jet.alpha2_dot).norm(), kFormRelTol * std::max(1.0, jet.alpha2_dot.norm())) << i;
+    EXPECT_LE((form.alpha1_dot - jet.alpha1_dot).norm(),
+              kFormRelTol * std::max(1.0, jet.alpha1_dot.norm()))
+        << i;
+    EXPECT_LE((form.alpha2_dot - jet.alpha2_dot).norm(),
+              kFormRelTol * std::max(1.0, jet.alpha2_dot.norm()))
+        << i;
     EXPECT_NEAR(form.psi, jet.psi, kFormRelTol * jet.psi) << i;
     EXPECT_NEAR(std::max(form.y_phi, form.y_theta), jet.y, kFormRelTol * jet.y) << i;
   }
 }
 
 VerifyInput Hover(double duration) {
-  VerifyInput in = problem::VerifyInputOf(problem::LoadProblemFile("problems/hover_450_certified.yaml"));
+  VerifyInput in =
+      problem::VerifyInputOf(problem::LoadProblemFile("problems/hover_450_certified.yaml"));
   in.simulation.duration = duration;
   in.metrics.t_ss = duration / 2;
   return in;
@@ -244,13 +251,21 @@ TEST(Enclosure, ContainsEverySampledValueOfTheRegion) {
   VerifyInput in = Hover(0.01);
   for (double mu_2 : {1e-4, 5.4e-3, 2e-2}) {
     const CertifiedRegion region = RegionOf(in.gains, in.airframe, in.scenarios, mu_2);
-    const ClassBounds bounds = ComputeClassBounds(in.airframe, in.scenarios, in.options, in.simulation);
+    const ClassBounds bounds =
+        ComputeClassBounds(in.airframe, in.scenarios, in.options, in.simulation);
     in.options.samples = 600;
-    const Suprema s = SetSampledSuprema(in.gains, in.airframe, in.scenarios, bounds, mu_2, in.options, 1, &region);
+    const Suprema s = SetSampledSuprema(
+        in.gains, in.airframe, in.scenarios, bounds, mu_2, in.options, 1, &region);
     EnclosureOptions eo;
     eo.max_boxes = 40;
-    const EnclosureResult e = EncloseSuprema(in.gains, in.airframe, region, s.beta_1.value,
-                                             s.beta_2.value, s.psi_max.value, s.y_max.value, eo);
+    const EnclosureResult e = EncloseSuprema(in.gains,
+                                             in.airframe,
+                                             region,
+                                             s.beta_1.value,
+                                             s.beta_2.value,
+                                             s.psi_max.value,
+                                             s.y_max.value,
+                                             eo);
     EXPECT_GE(e.beta_1.upper, s.beta_1.value) << mu_2;
     EXPECT_GE(e.beta_2.upper, s.beta_2.value) << mu_2;
     EXPECT_GE(e.psi_max.upper, s.psi_max.value) << mu_2;
@@ -274,7 +289,8 @@ TEST(Enclosure, ContainsTheValuesOfAMovingReferenceAndItsDisturbances) {
   const double r = std::sqrt(2.0 * mu_2);
   for (std::uint64_t i = 0; i < 3000; ++i) {
     ErrorVector c;
-    for (int k = 0; k < kErrorDims; ++k) c[k] = Uniform(i, static_cast<std::uint64_t>(k), -1.0, 1.0);
+    for (int k = 0; k < kErrorDims; ++k)
+      c[k] = Uniform(i, static_cast<std::uint64_t>(k), -1.0, 1.0);
     c *= r * Uniform(i, 99, 0.0, 1.0) / c.norm();
     Eigen::Vector3d e_p;
     for (int k = 0; k < 3; ++k) {
@@ -348,7 +364,8 @@ TEST(VerifyInterval, PlantedMissedPeakIsCaughtByIntervalsAndFlaggedOnSampledEvid
   EXPECT_NE(weak.verdict, "certified") << "a search that never converged must not certify";
   EXPECT_EQ(weak.strength, "none");
   bool flagged = false;
-  for (const std::string& v : weak.violations) flagged = flagged || v.find("not converged") != std::string::npos;
+  for (const std::string& v : weak.violations)
+    flagged = flagged || v.find("not converged") != std::string::npos;
   EXPECT_TRUE(flagged || weak.verdict == "not_certified");
   in.options.evidence = Evidence::kInterval;
   in.options.samples = 200;
@@ -391,7 +408,8 @@ TEST(CheckCertificate, RejectsARefutationThatContradictsItsVerdictAndDuplicateKe
   const std::string text = CertificateJson(c);
   nlohmann::json j = nlohmann::json::parse(text);
   // A run far above its V_T bound under a certified verdict, with no violation recorded.
-  j["refutation"]["runs"][0]["max_V_T"] = 10.0 * j["refutation"]["runs"][0]["V_T_bound"].get<double>();
+  j["refutation"]["runs"][0]["max_V_T"] =
+      10.0 * j["refutation"]["runs"][0]["V_T_bound"].get<double>();
   EXPECT_FALSE(CheckCertificateJson(j.dump()).consistent);
   j = nlohmann::json::parse(text);
   j["refutation"]["runs"][0]["status"] = "tilt_limit";  // a run that stopped, certified anyway
