@@ -42,7 +42,7 @@ metrics:
   steady_state_from: 20               # s; UNSTATED window of the "steady-state" RMSE
   settling_band: 0.05                 # rad, on ||q - q_d||
 output:
-  trace_period: 0.05                  # s, as the reference trace in shared/data
+  trace_period: 0.05                  # s, as the independent reference trace
 scenarios:
   - name: nominal
     reference:

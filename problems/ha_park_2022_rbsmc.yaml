@@ -7,7 +7,7 @@
 # IEEE Trans. Ind. Electron. 63(8), 2016. Its full text was not available; quadtune's RB-SMC is
 # the standard form of the structure its abstract states (backstepping position loop giving
 # thrust and desired attitude, sliding-mode attitude loop), written out in
-# shared/design/rbsmc.md and src/control/rb_smc_controller.h. It is not a transcription of [36].
+# src/control/rb_smc_controller.h. It is not a transcription of [36].
 #
 # The paper gives no RB-SMC gains ("trial and error", tanh in place of sgn). The gains below are
 # hand-picked STARTING gains (UNSTATED in the paper), for the tuner to tune to DOB-DSC's
@@ -75,7 +75,7 @@ metrics:
   steady_state_from: 20               # s; UNSTATED window of the "steady-state" RMSE
   settling_band: 0.05                 # rad, on ||q - q_d||
 output:
-  trace_period: 0.05                  # s, as the reference trace in shared/data
+  trace_period: 0.05                  # s, as the independent reference trace
 tuning:
   # What `quadtune reproduce` tunes (it replaces the goals by: steady RMSE at most DOB-DSC's as a
   # hard goal, peak torque and thrust overshoot relative to DOB-DSC's as soft goals). The paper
