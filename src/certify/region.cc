@@ -90,6 +90,7 @@ ScenarioSpan SpanOf(const control::DobDscGains& gains,
   span.e_p0_abs = (s.initial.p - r0.p).cwiseAbs();
   span.V_T0 = InitialVT(gains, airframe, s);
   span.mass_scale = s.mass_scale;
+  span.other_plant_scales = s.HasRotorOrInertiaScales();
   return span;
 }
 
@@ -145,6 +146,11 @@ std::vector<std::string> CertifiedRegion::Outside() const {
     if (!(s.V_T0 <= mu_2)) {
       out.push_back("scenario " + s.name +
                     Fmt(": V_T(0) = %.9g is above the level mu_2 = %.9g", s.V_T0, mu_2));
+    }
+    if (s.other_plant_scales) {
+      out.push_back("scenario " + s.name +
+                    ": its plant's inertia, lift, drag or rotor speed differs from the model's; "
+                    "the region holds the paper's plant with the controller's own model only");
     }
     if (s.mass_scale != 1.0) {
       out.push_back("scenario " + s.name +

@@ -45,6 +45,9 @@ struct ScenarioSpan {
   Eigen::Vector3d e_p0_abs = Eigen::Vector3d::Zero();  ///< |p(0) - p_r(0)| per axis [m].
   double V_T0 = 0.0;
   double mass_scale = 1.0;  ///< Plant mass / model mass (1: the paper's plant).
+  /// Inertia, lift, drag or rotor-speed scale != 1 (not in certificate.json: a certificate is
+  /// only written for problems that can state it; Outside() names these scenarios).
+  bool other_plant_scales = false;
 };
 
 struct CertifiedRegion {

@@ -170,6 +170,8 @@ int RunCli(int argc, const char* const* argv, std::ostream& out, std::ostream& e
   AddCheckCertificateCommand(app, ctx);
   AddCheckCommand(app, ctx);
   AddTuneCommand(app, ctx);
+  AddStressCommand(app, ctx);
+  AddGuaranteeCommand(app, ctx);
   AddReportCommand(app, ctx);
   AddReproduceCommand(app, ctx);
   // The synopses read the subcommands, hence after them (a subcommand copies its parent's footer

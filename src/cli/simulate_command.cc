@@ -66,8 +66,7 @@ int RunSimulate(const SimulateArgs& a, Context& ctx) {
         cost::RunScenario(p.airframe, *controller, s, p.simulation, p.metrics, decimation);
     const std::string trace_name = i == 0 ? "trace.csv" : "trace_" + s.name + ".csv";
     std::ostringstream csv;
-    model::Airframe plant = p.airframe;
-    plant.m *= s.mass_scale;
+    const model::Airframe plant = scenario::PlantAirframe(p.airframe, s);
     sim::WriteTraceCsv(run.trace, plant, csv);
     dir.Stage(trace_name, csv.str());
     runs.push_back({s.name, run.metrics, run.sim.rhs_evaluations, run.sim.steps});

@@ -1,9 +1,7 @@
 // quadtune tune PROBLEM [--out DIR] [--threads N] [--budget N] [--seed S] [--resume] [--quiet]
-#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <optional>
 #include <sstream>
@@ -13,7 +11,9 @@
 
 #include "certify/certificate.h"
 #include "certify/verify.h"
+#include "app/run_support.h"
 #include "cli/commands.h"
+#include "cli/progress.h"
 #include "report/metrics_json.h"
 #include "report/output_dir.h"
 #include "tune/journal.h"
@@ -36,18 +36,6 @@ struct TuneArgs {
   bool quiet = false;
   bool no_report = false;
 };
-
-std::atomic<bool> g_stop{false};
-extern "C" void OnSigint(int) { g_stop.store(true); }
-
-std::uint64_t Fnv1a(const std::string& s) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : s) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  return h;
-}
 
 ordered_json Num(double v) { return std::isfinite(v) ? ordered_json(v) : ordered_json(nullptr); }
 
@@ -111,20 +99,7 @@ int RunTune(const TuneArgs& a, Context& ctx) {
   if (a.threads < 0) throw InputError("--threads: expected a number >= 0");
   options.threads = a.threads;
   if (a.seed >= 0) options.seed = static_cast<std::uint64_t>(a.seed);
-  if (a.budget < 0) throw InputError("--budget: expected a number of evaluations > 0");
-  if (a.budget > 0) {
-    long long total = 0;
-    for (const auto& s : options.stages) total += s.evaluations;
-    const long long fixed = 1 + options.starts * static_cast<long long>(options.stages.size());
-    if (a.budget <= fixed) {
-      throw InputError("--budget: expected more than " + std::to_string(fixed) +
-                       " evaluations (one per stage and start, plus the initial point)");
-    }
-    const double factor = static_cast<double>(a.budget - fixed) / static_cast<double>(total);
-    for (auto& s : options.stages) {
-      s.evaluations = std::max(1, static_cast<int>(std::floor(s.evaluations * factor)));
-    }
-  }
+  if (a.budget != 0) app::ScaleStagesToBudget(a.budget, "--budget", &options);
   const tune::SearchSpace space(p.tuning.parameters);
   const Eigen::VectorXd x0 = space.Extract(p.controller);
   for (int i = 0; i < space.size(); ++i) {
@@ -156,33 +131,16 @@ int RunTune(const TuneArgs& a, Context& ctx) {
   std::ostringstream fp;
   fp << problem::SaveProblemString(p) << "seed " << options.seed << " starts " << options.starts;
   for (const auto& s : options.stages) fp << " " << s.algorithm << ":" << s.evaluations;
-  char fingerprint[32];
-  std::snprintf(fingerprint, sizeof fingerprint, "%016llx",
-                static_cast<unsigned long long>(Fnv1a(fp.str())));
-  tune::JsonlJournal journal(dir.File("journal.jsonl"), a.resume, fingerprint);
+  tune::JsonlJournal journal(dir.File("journal.jsonl"), a.resume, app::Fingerprint(fp.str()));
 
-  // Progress: a rewritten line on a terminal, a plain line per tenth of the budget otherwise.
-  const bool tty = ::isatty(::fileno(stderr)) != 0;
   const auto t_start = std::chrono::steady_clock::now();
-  int last_tenth = -1;
-  tune::ProgressFn progress = [&](const tune::Progress& pr) {
-    if (a.quiet) return;
-    const double elapsed =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-    const double rate = pr.evaluations / std::max(elapsed, 1e-9);
-    const double eta = (pr.budget - pr.evaluations) / std::max(rate, 1e-9);
-    const int tenth = pr.budget > 0 ? 10 * pr.evaluations / pr.budget : 0;
-    if (!tty && tenth == last_tenth) return;
-    last_tenth = tenth;
-    std::fprintf(stderr, "%s[%s] evaluations %d/%d  best %.6g  %.1f/s  ETA %.0f s%s",
-                 tty ? "\r" : "", pr.stage.c_str(), pr.evaluations, pr.budget, pr.best_cost, rate,
-                 std::max(0.0, eta), tty ? "   " : "\n");
-  };
-  g_stop.store(false);
-  auto previous = std::signal(SIGINT, OnSigint);
-  tune::TuneSummary summary = tune::Tune(fn, space, x0, options, &journal, &g_stop, progress);
-  std::signal(SIGINT, previous);
-  if (!a.quiet && tty) std::fprintf(stderr, "\n");
+  tune::TuneSummary summary;
+  {
+    StopOnSigint sigint;
+    summary = tune::Tune(fn, space, x0, options, &journal, sigint.stop(),
+                         ConsoleProgress(a.quiet, "best"));
+  }
+  EndConsoleProgress(a.quiet);
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
 

@@ -9,6 +9,7 @@
 
 #include "problem/problem.h"
 #include "problem/tuning_section.h"
+#include "problem/uncertainty_section.h"
 #include "problem/yaml_reader.h"
 
 namespace quadtune::problem {
@@ -407,7 +408,8 @@ void ReadScenario(YamlReader& r, const YAML::Node& n, const std::string& path,
                   const model::Airframe& airframe, scenario::Scenario* s) {
   if (!r.ExpectMap(n, path,
                    {"name", "reference", "initial_state", "force_disturbance",
-                    "torque_disturbance", "noise", "mass_scale"},
+                    "torque_disturbance", "noise", "mass_scale", "inertia_scale", "lift_scale",
+                    "drag_scale", "rotor_speed_scale"},
                    {"name", "reference", "initial_state", "force_disturbance",
                     "torque_disturbance"})) {
     return;
@@ -463,6 +465,18 @@ void ReadScenario(YamlReader& r, const YAML::Node& n, const std::string& path,
   }
   if (r.ReadDouble(n, path, "mass_scale", &s->mass_scale) && !(s->mass_scale > 0.0)) {
     r.ErrorAt(path + ".mass_scale", "expected a mass scale > 0");
+  }
+  // The plant's other departures from the controller's model (uncertainty classes write them).
+  if (r.ReadVector<3>(n, path, "inertia_scale", &s->inertia_scale) &&
+      !(s->inertia_scale.minCoeff() > 0.0)) {
+    r.ErrorAt(path + ".inertia_scale", "expected three inertia scales > 0");
+  }
+  for (auto [key, value] : {std::pair{"lift_scale", &s->lift_scale},
+                            std::pair{"drag_scale", &s->drag_scale},
+                            std::pair{"rotor_speed_scale", &s->rotor_speed_scale}}) {
+    if (r.ReadDouble(n, path, key, value) && !(*value > 0.0)) {
+      r.ErrorAt(path + "." + key, "expected a scale > 0");
+    }
   }
 }
 
@@ -580,7 +594,8 @@ Problem Load(const std::string& text, const std::string& file_name) {
   if (internal::ParseYaml(text, "a problem (see problems/)", &r, &root) &&
       r.ExpectMap(root, "",
                   {"schema_version", "name", "description", "airframe", "controller",
-                   "simulation", "metrics", "output", "scenarios", "certify", "tuning"},
+                   "simulation", "metrics", "output", "scenarios", "certify", "tuning",
+                   "uncertainty"},
                   {"schema_version", "name", "airframe", "controller", "simulation", "metrics",
                    "scenarios"})) {
     long long version = 0;
@@ -677,6 +692,9 @@ Problem Load(const std::string& text, const std::string& file_name) {
           p.scenarios.push_back(std::move(s));
         }
       }
+    }
+    if (r.Has(root, "uncertainty")) {
+      internal::ReadUncertainty(r, root["uncertainty"], "uncertainty", p.scenarios, &p.uncertainty);
     }
     // The sampled loop's control rate against the fastest signal of every scenario.
     if (sim_known.loop && sim_known.control_rate && p.simulation.loop == sim::LoopType::kSampled) {

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "assure/uncertainty.h"
 #include "certify/options.h"
 #include "certify/verify.h"
 #include "control/controller_spec.h"
@@ -53,11 +54,14 @@ struct Problem {
   std::vector<scenario::Scenario> scenarios;
   TuningSpec tuning;  ///< The optional `tuning:` section (quadtune tune).
   certify::CertifyOptions certify;  ///< The optional `certify:` section (quadtune verify).
+  /// The optional `uncertainty:` section (quadtune stress, quadtune guarantee).
+  assure::UncertaintyClass uncertainty;
 
   bool operator==(const Problem& o) const {
     return name == o.name && description == o.description && airframe == o.airframe &&
            controller == o.controller && simulation == o.simulation && metrics == o.metrics &&
-           output == o.output && scenarios == o.scenarios && tuning == o.tuning && certify == o.certify;
+           output == o.output && scenarios == o.scenarios && tuning == o.tuning && certify == o.certify &&
+           uncertainty == o.uncertainty;
   }
 };
 

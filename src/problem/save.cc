@@ -7,6 +7,7 @@
 
 #include "problem/problem.h"
 #include "problem/tuning_section.h"
+#include "problem/uncertainty_section.h"
 
 namespace quadtune::problem {
 
@@ -217,9 +218,15 @@ std::string SaveProblemString(const Problem& p) {
       << ", q_dot_variance: " << Num(sc.noise.q_dot_variance) << ", seed: " << sc.noise.seed
       << "}\n";
     o << "    mass_scale: " << Num(sc.mass_scale) << "\n";
+    if (sc.HasRotorOrInertiaScales()) {  // written only when used: older files stay the same
+      o << "    inertia_scale: " << Vec(sc.inertia_scale) << "\n    lift_scale: "
+        << Num(sc.lift_scale) << "\n    drag_scale: " << Num(sc.drag_scale)
+        << "\n    rotor_speed_scale: " << Num(sc.rotor_speed_scale) << "\n";
+    }
   }
   WriteCertify(o, p.certify);
   internal::WriteTuning(o, p.tuning);
+  internal::WriteUncertainty(o, p.uncertainty);
   return o.str();
 }
 

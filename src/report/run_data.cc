@@ -45,8 +45,7 @@ TraceTable SimulateTrace(const problem::Problem& p, const control::ControllerSpe
       std::max<std::int64_t>(1, std::llround(p.output.trace_period / p.simulation.sample_period));
   const cost::RunOutput run =
       cost::RunScenario(p.airframe, *controller, s, p.simulation, p.metrics, decimation);
-  model::Airframe plant = p.airframe;
-  plant.m *= s.mass_scale;
+  const model::Airframe plant = scenario::PlantAirframe(p.airframe, s);
   std::ostringstream csv;
   sim::WriteTraceCsv(run.trace, plant, csv);
   TraceTable t = ParseTraceCsv(csv.str(), "<simulated>");

@@ -42,8 +42,29 @@ struct Scenario {
   MeasurementNoise noise;
   model::RigidState initial;  ///< p(0), p'(0), q(0), q'(0).
   double mass_scale = 1.0;    ///< Plant mass = scale * airframe mass (robustness variants), > 0.
+  /// Plant inertia = scale (per axis) * airframe inertia, > 0.
+  Eigen::Vector3d inertia_scale = Eigen::Vector3d::Ones();
+  double lift_scale = 1.0;         ///< Plant b = scale * airframe b, > 0.
+  double drag_scale = 1.0;         ///< Plant c = scale * airframe c, > 0.
+  double rotor_speed_scale = 1.0;  ///< Plant w_max = scale * airframe w_max, > 0.
+
+  /// Whether the plant is the controller's model (every scale 1).
+  [[nodiscard]] bool PlantIsModel() const {
+    return mass_scale == 1.0 && inertia_scale == Eigen::Vector3d::Ones() && lift_scale == 1.0 &&
+           drag_scale == 1.0 && rotor_speed_scale == 1.0;
+  }
+  /// Whether a scale other than the mass differs from 1 (those keys are saved only then).
+  [[nodiscard]] bool HasRotorOrInertiaScales() const {
+    return inertia_scale != Eigen::Vector3d::Ones() || lift_scale != 1.0 || drag_scale != 1.0 ||
+           rotor_speed_scale != 1.0;
+  }
 
   bool operator==(const Scenario&) const = default;
 };
+
+/// The airframe the plant flies in `scenario`: `model` (what the controller knows) with the
+/// scenario's mass, inertia, lift, drag and rotor-speed scales applied.
+[[nodiscard]] model::Airframe PlantAirframe(const model::Airframe& model,
+                                            const Scenario& scenario);
 
 }  // namespace quadtune::scenario

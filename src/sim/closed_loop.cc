@@ -20,9 +20,9 @@ void SetPlantPart(const model::RigidState& s, State* x) {
 
 ClosedLoop::ClosedLoop(const model::Airframe& airframe, const control::Controller& controller,
                        const scenario::Scenario& scenario)
-    : plant_(airframe), controller_(controller), scenario_(scenario) {
-  plant_.m = airframe.m * scenario.mass_scale;
-}
+    : plant_(scenario::PlantAirframe(airframe, scenario)),
+      controller_(controller),
+      scenario_(scenario) {}
 
 State ClosedLoop::InitialState() const {
   State x(size());

@@ -1,0 +1,108 @@
+// quadtune guarantee PROBLEM [--gains F] [--out DIR] [--epsilon E] [--beta B]
+//                           [--violations K] [--seed S] [--threads N] [--no-report]
+// Parses, calls app::RunGuarantee, writes the run directory, prints, sets the exit code.
+#include <cstdio>
+#include <optional>
+
+#include <CLI/CLI.hpp>
+
+#include "app/guarantee.h"
+#include "cli/commands.h"
+#include "report/output_dir.h"
+
+namespace quadtune::cli {
+
+namespace {
+
+/// Counterexample files written at most (all violations are listed in guarantee.json).
+constexpr std::size_t kMaxViolationFiles = 20;
+
+struct GuaranteeArgs {
+  std::string problem_file, gains_file, out_dir = "out/guarantee";
+  int threads = 0;
+  std::optional<double> epsilon, beta;
+  std::optional<long long> violations, seed;
+  bool no_report = false;
+};
+
+int RunGuaranteeCommand(const GuaranteeArgs& a, Context& ctx) {
+  app::GuaranteeInput in;
+  in.problem = LoadProblemWithGains(a.problem_file, a.gains_file);
+  if (a.threads < 0) throw InputError("--threads: expected a number >= 0, got " + std::to_string(a.threads));
+  in.threads = a.threads;
+  in.epsilon = a.epsilon;
+  in.beta = a.beta;
+  if (a.violations) {
+    if (*a.violations < 0 || *a.violations > 1000) {
+      throw InputError("--violations: expected 0 <= k <= 1000, got " + std::to_string(*a.violations));
+    }
+    in.violations = static_cast<int>(*a.violations);
+  }
+  if (a.seed) {
+    if (*a.seed < 0) throw InputError("--seed: expected an integer >= 0, got " + std::to_string(*a.seed));
+    in.seed = static_cast<std::uint64_t>(*a.seed);
+  }
+  const app::GuaranteeResult r = app::RunGuarantee(in);
+
+  report::OutputDir dir(a.out_dir);
+  dir.Stage("guarantee.json", app::GuaranteeJson(r));
+  const app::GuaranteeMember& worst = r.members[static_cast<std::size_t>(r.worst)];
+  const problem::Problem worst_problem = app::GuaranteeMemberProblem(in.problem, worst);
+  dir.Stage("worst.yaml", "# The member of smallest margin of quadtune guarantee " QUADTUNE_VERSION
+                          " on " + in.problem.source_file + "; replay: quadtune simulate worst.yaml\n" +
+                              problem::SaveProblemString(worst_problem));
+  for (std::size_t i = 0; i < r.violating.size() && i < kMaxViolationFiles; ++i) {
+    const auto& m = r.members[static_cast<std::size_t>(r.violating[i])];
+    dir.Stage("violation_member_" + std::to_string(m.index) + ".yaml",
+              problem::SaveProblemString(app::GuaranteeMemberProblem(in.problem, m)));
+  }
+  std::vector<report::ScenarioMetrics> runs;
+  for (const auto& t : app::RunWithTraces(worst_problem)) {
+    dir.Stage(t.trace_file, t.trace_csv);
+    runs.push_back(t.metrics);
+  }
+  dir.Stage("metrics.json", report::MetricsJson(worst_problem.name, worst_problem.controller.type, runs));
+  dir.Stage("problem.yaml", problem::SaveProblemString(worst_problem));
+  dir.Commit();
+
+  char buf[256];
+  ctx.out << "quadtune guarantee " << in.problem.name << ": " << r.n << " members, "
+          << r.threads << " threads, " << r.wall_seconds << " s\n  " << r.statement << "\n";
+  std::snprintf(buf, sizeof buf, "  smallest margin %.6g at member %lld (%s)\n", worst.margin,
+                worst.index, r.requirements[static_cast<std::size_t>(worst.binding)].name.c_str());
+  ctx.out << buf << "  assumptions:\n";
+  for (const auto& s : r.assumptions) ctx.out << "    - " << s << "\n";
+  ctx.out << "wrote " << dir.File("guarantee.json") << ", " << dir.File("worst.yaml") << "\n";
+  WriteReportAfterRun(a.out_dir, a.no_report, ctx);
+  return r.holds ? kExitOk : kExitNegative;
+}
+
+}  // namespace
+
+void AddGuaranteeCommand(CLI::App& app, Context& ctx) {
+  auto args = std::make_shared<GuaranteeArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "guarantee",
+      "A class guarantee by the scenario approach: draws N i.i.d. members of PROBLEM's\n"
+      "uncertainty: class (N the smallest with P[Bin(N, E) <= K] <= B), runs them, and states\n"
+      "'with confidence 1 - B at most a share E of the class violates a requirement' if at most\n"
+      "K violate, or lists the violations. Writes DIR/guarantee.json, DIR/worst.yaml and one\n"
+      "problem file per violation (up to 20). Exit code 0: the statement holds; 1: too many\n"
+      "violations; 2: bad input.");
+  cmd->add_option("PROBLEM", args->problem_file, "Problem file with an uncertainty: section")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--gains", args->gains_file, "Judge these gains instead of the problem's")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--out", args->out_dir, "Run directory")->capture_default_str();
+  cmd->add_option("--threads", args->threads, "Threads (0: all cores); results do not depend on it")
+      ->capture_default_str();
+  cmd->add_option("--epsilon", args->epsilon, "Violating share E to bound, in (0, 1)");
+  cmd->add_option("--beta", args->beta, "Probability B that the statement is wrong, in (0, 1)");
+  cmd->add_option("--violations", args->violations, "Violations K the statement allows (default 0)");
+  cmd->add_option("--seed", args->seed, "Seed of the draws (default: uncertainty.guarantee.seed)");
+  AddNoReportFlag(cmd, &args->no_report);
+  cmd->callback([&ctx, args] { ctx.action = [&ctx, args] { return RunGuaranteeCommand(*args, ctx); }; });
+}
+
+}  // namespace quadtune::cli

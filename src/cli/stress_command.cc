@@ -1,0 +1,113 @@
+// quadtune stress PROBLEM [--gains F] [--out DIR] [--budget N] [--threads N] [--seed S]
+//                        [--resume] [--quiet] [--no-report]
+// Parses, calls app::RunStress, writes the run directory, prints, sets the exit code.
+#include <cstdio>
+
+#include <CLI/CLI.hpp>
+
+#include "app/stress.h"
+#include "cli/commands.h"
+#include "cli/progress.h"
+#include "report/output_dir.h"
+#include "tune/journal.h"
+
+namespace quadtune::cli {
+
+namespace {
+
+struct StressArgs {
+  std::string problem_file, gains_file, out_dir = "out/stress";
+  int threads = 0;
+  long long budget = 0;
+  long long seed = -1;
+  bool resume = false, quiet = false, no_report = false;
+};
+
+int RunStressCommand(const StressArgs& a, Context& ctx) {
+  app::StressInput in;
+  in.problem = LoadProblemWithGains(a.problem_file, a.gains_file);
+  (void)app::RequirementsOf(in.problem);  // the section must exist before a directory is made
+  if (a.threads < 0) throw InputError("--threads: expected a number >= 0, got " + std::to_string(a.threads));
+  in.threads = a.threads;
+  if (a.budget != 0) in.budget = a.budget;
+  if (a.seed < -1) throw InputError("--seed: expected an integer >= 0, got " + std::to_string(a.seed));
+  if (a.seed >= 0) in.seed = static_cast<std::uint64_t>(a.seed);
+  const std::string fingerprint = app::StressFingerprint(in);  // validates --budget
+
+  report::OutputDir dir(a.out_dir);
+  tune::JsonlJournal journal(dir.File("journal.jsonl"), a.resume, fingerprint);
+  StopOnSigint sigint;
+  const app::StressResult r =
+      app::RunStress(in, &journal, sigint.stop(), ConsoleProgress(a.quiet, "worst margin"));
+  EndConsoleProgress(a.quiet);
+
+  dir.Stage("stress.json", app::StressJson(r));
+  dir.Stage("worst.yaml", "# The worst member found by quadtune stress " QUADTUNE_VERSION " on " +
+                              in.problem.source_file + "; replay: quadtune simulate worst.yaml\n" +
+                              problem::SaveProblemString(r.worst_problem));
+  // The worst member's runs, as `quadtune simulate worst.yaml` writes them (and its report).
+  std::vector<report::ScenarioMetrics> runs;
+  for (const auto& t : app::RunWithTraces(r.worst_problem)) {
+    dir.Stage(t.trace_file, t.trace_csv);
+    runs.push_back(t.metrics);
+  }
+  dir.Stage("metrics.json", report::MetricsJson(r.worst_problem.name, r.worst_problem.controller.type, runs));
+  dir.Stage("problem.yaml", problem::SaveProblemString(r.worst_problem));
+  dir.Commit();
+
+  char buf[512];
+  ctx.out << "quadtune stress " << in.problem.name << ": " << r.summary.evaluations
+          << " members (" << r.summary.replayed << " from the journal), " << r.summary.threads
+          << " threads, " << r.wall_seconds << " s"
+          << (r.summary.interrupted ? ", INTERRUPTED (resume with --resume)" : "") << "\n";
+  std::snprintf(buf, sizeof buf, "  nominal member: margin %.6g (%s)\n", r.nominal.margin,
+                r.requirements[static_cast<std::size_t>(r.nominal.worst_requirement)].name.c_str());
+  ctx.out << buf;
+  std::snprintf(buf, sizeof buf, "  worst member:   margin %.6g (%s)%s\n", r.worst.margin,
+                r.requirements[static_cast<std::size_t>(r.worst.worst_requirement)].name.c_str(),
+                r.violated() ? "  VIOLATED: a counterexample" : "");
+  ctx.out << buf;
+  for (std::size_t i = 0; i < r.parameters.size(); ++i) {
+    std::snprintf(buf, sizeof buf, "    %-36s %.6g %s  (box [%.4g, %.4g])\n",
+                  r.parameters[i].name.c_str(), r.worst_x[static_cast<Eigen::Index>(i)],
+                  r.parameters[i].unit.c_str(), r.parameters[i].min, r.parameters[i].max);
+    ctx.out << buf;
+  }
+  ctx.out << (r.violated() ? "  the class holds a member that violates a requirement"
+                           : "  no violation found: a search result, not a proof")
+          << "\nwrote " << dir.File("stress.json") << ", " << dir.File("worst.yaml") << "\n";
+  WriteReportAfterRun(a.out_dir, a.no_report, ctx);
+  if (r.summary.interrupted) return 130;
+  return r.violated() ? kExitNegative : kExitOk;
+}
+
+}  // namespace
+
+void AddStressCommand(CLI::App& app, Context& ctx) {
+  auto args = std::make_shared<StressArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "stress",
+      "Search PROBLEM's uncertainty: class for the member with the smallest requirement margin\n"
+      "(falsification: NLopt global then local stages, seeded, in parallel). Writes\n"
+      "DIR/stress.json, DIR/worst.yaml (the worst member as a problem, for simulate), its\n"
+      "traces and metrics, and the append-only DIR/journal.jsonl. Ctrl-C stops (exit 130).\n"
+      "Exit code 0: no violation found (not a proof); 1: a member violates a requirement;\n"
+      "2: bad input.");
+  cmd->add_option("PROBLEM", args->problem_file, "Problem file with an uncertainty: section")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--gains", args->gains_file, "Stress these gains instead of the problem's")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--out", args->out_dir, "Run directory")->capture_default_str();
+  cmd->add_option("--threads", args->threads, "Threads (0: all cores); results do not depend on it")
+      ->capture_default_str();
+  cmd->add_option("--budget", args->budget,
+                  "Most members evaluated in all (stages scaled to fit); 0: the problem's");
+  cmd->add_option("--seed", args->seed, "Seed of the search (default: uncertainty.stress.seed)");
+  cmd->add_flag("--resume", args->resume, "Continue the interrupted run in --out from its journal");
+  cmd->add_flag("--quiet", args->quiet, "No progress output");
+  AddNoReportFlag(cmd, &args->no_report);
+  cmd->callback([&ctx, args] { ctx.action = [&ctx, args] { return RunStressCommand(*args, ctx); }; });
+}
+
+}  // namespace quadtune::cli
