@@ -89,6 +89,10 @@ tuning:
     # 8-19 saturates (peak w_i^2 <= 0.94 w_max^2).
   aggregate: max
   scenarios: worst
+  # Robust tuning (quadtune tune): tune over the two scenarios and 4 members drawn from the
+  # uncertainty class below, stress the tuned gains (200 members), add the worst member found
+  # and tune again from there, at most 3 rounds.
+  robust: {members: 4, rounds: 3, stress_budget: 200, seed: 1}
   starts: 1
   seed: 1
   stages:                                 # constraint-aware solvers: ISRES, then COBYLA

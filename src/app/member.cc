@@ -9,6 +9,7 @@ problem::Problem MemberProblem(const problem::Problem& p, const Eigen::VectorXd&
   problem::Problem m = p;
   m.scenarios = assure::MemberScenarios(p.scenarios, p.uncertainty, x, noise_stream);
   m.uncertainty = assure::UncertaintyClass{};
+  m.tuning.robust.reset();  // it needs the class, which a member no longer has
   m.name = p.name + "_" + suffix;
   return m;
 }

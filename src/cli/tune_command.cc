@@ -11,6 +11,7 @@
 
 #include "certify/certificate.h"
 #include "certify/verify.h"
+#include "app/robust_tune.h"
 #include "app/run_support.h"
 #include "cli/commands.h"
 #include "cli/progress.h"
@@ -131,14 +132,25 @@ int RunTune(const TuneArgs& a, Context& ctx) {
   std::ostringstream fp;
   fp << problem::SaveProblemString(p) << "seed " << options.seed << " starts " << options.starts;
   for (const auto& s : options.stages) fp << " " << s.algorithm << ":" << s.evaluations;
-  tune::JsonlJournal journal(dir.File("journal.jsonl"), a.resume, app::Fingerprint(fp.str()));
-
   const auto t_start = std::chrono::steady_clock::now();
   tune::TuneSummary summary;
+  std::optional<app::RobustTuneResult> robust;
   {
     StopOnSigint sigint;
-    summary = tune::Tune(fn, space, x0, options, &journal, sigint.stop(),
-                         ConsoleProgress(a.quiet, "best"));
+    if (p.tuning.robust) {
+      // Rounds of tune-then-stress over the uncertainty class; the goals below are then judged
+      // on the final tuning set (the problem's scenarios and the members added).
+      app::RobustTuneInput in{.problem = &p, .options = options, .journal_dir = dir.path(),
+                              .resume = a.resume, .fingerprint = fp.str(), .certificate = goal};
+      robust = app::RunRobustTune(in, sigint.stop(), ConsoleProgress(a.quiet, "best"));
+      summary = robust->summary;
+      objective.scenarios = robust->scenarios;
+      objective.objective.over_scenarios = cost::OverScenarios::kWorst;
+    } else {
+      tune::JsonlJournal journal(dir.File("journal.jsonl"), a.resume, app::Fingerprint(fp.str()));
+      summary = tune::Tune(fn, space, x0, options, &journal, sigint.stop(),
+                           ConsoleProgress(a.quiet, "best"));
+    }
   }
   EndConsoleProgress(a.quiet);
   const double wall =
@@ -306,6 +318,7 @@ int RunTune(const TuneArgs& a, Context& ctx) {
     }
   }
   j["convergence"] = convergence;
+  if (robust) j["robust"] = ordered_json::parse(app::RobustRoundsJson(*robust, p.uncertainty.parameters));
 
   std::vector<report::ScenarioMetrics> runs;
   for (const auto& s : tuned_full.scenarios) runs.push_back({s.scenario, s.metrics, 0, 0});
@@ -333,6 +346,17 @@ int RunTune(const TuneArgs& a, Context& ctx) {
     ctx.out << buf;
   }
   char buf[256];
+  if (robust) {
+    for (const auto& rr : robust->rounds) {
+      std::snprintf(buf, sizeof buf,
+                    "  robust round %d: %d members, %d scenarios, cost %.6g%s; worst margin "
+                    "%.4g -> %.4g%s\n",
+                    rr.round, rr.members, rr.scenarios, rr.cost, rr.feasible ? "" : " (infeasible)",
+                    rr.worst_margin_before, rr.worst_margin_after,
+                    rr.violated_after ? " (violated: its worst member joins the set)" : " (no violation found)");
+      ctx.out << buf;
+    }
+  }
   std::snprintf(buf, sizeof buf, "  cost %.6g -> %.6g (%s)\n", initial_eval.cost,
                 summary.best_cost, summary.feasible ? "feasible" : "NOT FEASIBLE");
   ctx.out << buf;

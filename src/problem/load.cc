@@ -696,6 +696,10 @@ Problem Load(const std::string& text, const std::string& file_name) {
     if (r.Has(root, "uncertainty")) {
       internal::ReadUncertainty(r, root["uncertainty"], "uncertainty", p.scenarios, &p.uncertainty);
     }
+    if (p.tuning.robust && !r.Has(root, "uncertainty")) {
+      r.ErrorAt("tuning.robust", "robust tuning draws members of the uncertainty class: the "
+                                 "problem needs an uncertainty: section");
+    }
     // The sampled loop's control rate against the fastest signal of every scenario.
     if (sim_known.loop && sim_known.control_rate && p.simulation.loop == sim::LoopType::kSampled) {
       HighestFrequency worst;

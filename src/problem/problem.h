@@ -3,6 +3,7 @@
 // line and key path, all reported together); saving writes the fully resolved problem.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -30,6 +31,16 @@ struct OutputOptions {
   bool operator==(const OutputOptions&) const = default;
 };
 
+/// `tuning.robust`: tune over sampled members of the uncertainty class, stress the result, add
+/// the worst member found, tune again (app/robust_tune.h).
+struct RobustSpec {
+  int members = 4;          ///< Members drawn into the first round's tuning set, >= 0.
+  int rounds = 3;           ///< Tune-then-stress rounds at most, >= 1.
+  int stress_budget = 200;  ///< Members each stress search evaluates, > 1 + stages.
+  std::uint64_t seed = 1;   ///< Seed of the drawn members (common random numbers per run).
+  bool operator==(const RobustSpec&) const = default;
+};
+
 /// The optional `tuning:` section: what `quadtune tune` searches, and how.
 struct TuningSpec {
   bool present = false;
@@ -39,6 +50,7 @@ struct TuningSpec {
   /// `certificate: strict|paper`: a hard goal -- the certificate of Theorem 1 in that mode
   /// (the problem's certify: options otherwise), checked at every evaluation (DOB-DSC only).
   std::optional<certify::Mode> certificate;
+  std::optional<RobustSpec> robust;  ///< Robust tuning over the uncertainty class.
   bool operator==(const TuningSpec&) const = default;
 };
 

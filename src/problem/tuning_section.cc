@@ -17,7 +17,7 @@ void ReadTuning(YamlReader& r, const YAML::Node& n, const std::string& path,
                 const ControllerSpec& controller, TuningSpec* t) {
   if (!r.ExpectMap(n, path,
                    {"gains", "goals", "aggregate", "scenarios", "starts", "seed", "xtol_rel",
-                    "stages", "certificate"},
+                    "stages", "certificate", "robust"},
                    {"gains", "goals", "stages"})) {
     return;
   }
@@ -136,6 +136,29 @@ void ReadTuning(YamlReader& r, const YAML::Node& n, const std::string& path,
               "expected 'strict', 'paper' or 'none', got '" + s + "'");
     }
   }
+  if (r.Has(n, "robust")) {
+    const std::string p = path + ".robust";
+    const YAML::Node rb = n["robust"];
+    if (r.ExpectMap(rb, p, {"members", "rounds", "stress_budget", "seed"}, {})) {
+      RobustSpec spec;
+      long long value = 0;
+      // Range-checked at full width: a value that does not fit is refused, never truncated.
+      const auto read = [&](const char* key, long long lo, long long hi, int* out) {
+        if (!r.ReadInt(rb, p, key, &value)) return;
+        if (value < lo || value > hi) {
+          r.ErrorAt(p + "." + key, "expected an integer in [" + std::to_string(lo) + ", " +
+                                       std::to_string(hi) + "], got " + std::to_string(value));
+          return;
+        }
+        *out = static_cast<int>(value);
+      };
+      read("members", 0, 1000, &spec.members);
+      read("rounds", 1, 100, &spec.rounds);
+      read("stress_budget", 4, 10'000'000, &spec.stress_budget);
+      r.ReadUint64(rb, p, "seed", &spec.seed);
+      t->robust = spec;
+    }
+  }
   const YAML::Node stages = r.Has(n, "stages") ? n["stages"] : YAML::Node();
   if (stages.IsSequence()) {
     for (std::size_t i = 0; i < stages.size(); ++i) {
@@ -185,6 +208,10 @@ void WriteTuning(std::ostream& o, const TuningSpec& t) {
   o << "  scenarios: "
     << (t.objective.over_scenarios == cost::OverScenarios::kWorst ? "worst" : "mean") << "\n";
   if (t.certificate) o << "  certificate: " << certify::ToString(*t.certificate) << "\n";
+  if (t.robust) {
+    o << "  robust: {members: " << t.robust->members << ", rounds: " << t.robust->rounds
+      << ", stress_budget: " << t.robust->stress_budget << ", seed: " << t.robust->seed << "}\n";
+  }
   o << "  starts: " << t.tuner.starts << "\n  seed: " << t.tuner.seed
     << "\n  xtol_rel: " << Num(t.tuner.xtol_rel) << "\n  stages:\n";
   for (const auto& s : t.tuner.stages) {

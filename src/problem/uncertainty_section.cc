@@ -19,6 +19,13 @@ std::string Num(double v) {
   return buf;
 }
 
+/// For messages: the shortest form that reads as the user wrote it.
+std::string Short(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
 /// One `{min, max[, distribution, mean, sd]}` range. Scalars, or (with `n` == 3) lists of
 /// three numbers; a scalar range read where a vector is allowed applies to all axes.
 struct RangeNode {
@@ -78,8 +85,8 @@ RangeNode ReadRange(YamlReader& r, const YAML::Node& n, const std::string& path,
   if (!ok) return out;
   for (int i = 0; i < 3; ++i) {
     if (!(out.min[i] <= out.max[i])) {
-      r.ErrorAt(path + ".min", "expected min <= max, got " + Num(out.min[i]) + " > " +
-                                   Num(out.max[i]));
+      r.ErrorAt(path + ".min", "expected min <= max, got " + Short(out.min[i]) + " > " +
+                                   Short(out.max[i]));
       return out;
     }
     if (normal && !(out.sd[i] > 0.0)) {
@@ -197,6 +204,7 @@ void ReadUncertainty(YamlReader& r, const YAML::Node& n, const std::string& path
     return;
   }
   u->present = true;
+  const std::size_t errors_before = r.errors().size();
   if (r.Has(n, "plant")) {
     const std::string p = path + ".plant";
     const YAML::Node pl = n["plant"];
@@ -315,7 +323,7 @@ void ReadUncertainty(YamlReader& r, const YAML::Node& n, const std::string& path
       r.ReadUint64(g, p, "seed", &u->guarantee.seed);
     }
   }
-  if (u->parameters.empty()) {
+  if (u->parameters.empty() && r.errors().size() == errors_before) {
     r.Error(n, path, "expected at least one uncertain parameter (plant, force_disturbance, "
                      "torque_disturbance, initial_state or reference)");
   }
