@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include <nlohmann/json.hpp>
+#include "app/json_util.h"
 
 #include "common/random.h"
 #include "tune/parallel.h"
@@ -15,7 +15,7 @@ namespace {
 
 using nlohmann::ordered_json;
 
-ordered_json Num(double v) { return std::isfinite(v) ? ordered_json(v) : ordered_json(nullptr); }
+using internal::Num;
 
 std::string Fmt(const char* f, double v) {
   char buf[64];
@@ -40,6 +40,7 @@ GuaranteeResult RunGuarantee(const GuaranteeInput& in) {
   const problem::Problem& p = in.problem;
   GuaranteeResult r;
   r.problem_name = p.name;
+  r.controller = p.controller;
   r.requirements = RequirementsOf(p);
   r.parameters = p.uncertainty.parameters;
   r.options = p.uncertainty.guarantee;
@@ -126,6 +127,8 @@ std::string GuaranteeJson(const GuaranteeResult& r) {
   j["kind"] = "guarantee";
   j["problem"] = r.problem_name;
   j["version"] = QUADTUNE_VERSION;
+  j["controller"] = r.controller.type;
+  j["gains"] = internal::GainsJson(r.controller);
   j["holds"] = r.holds;
   j["statement"] = r.statement;
   j["assumptions"] = r.assumptions;

@@ -34,6 +34,7 @@ struct GuaranteeMember {
 
 struct GuaranteeResult {
   std::string problem_name;
+  control::ControllerSpec controller;  ///< The gains judged.
   std::vector<assure::RequirementSpec> requirements;
   std::vector<assure::UncertainParameter> parameters;
   assure::GuaranteeOptions options;  ///< As run.

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include <nlohmann/json.hpp>
+#include "app/json_util.h"
 
 #include "app/run_support.h"
 #include "common/random.h"
@@ -15,7 +15,7 @@ namespace {
 
 using nlohmann::ordered_json;
 
-ordered_json Num(double v) { return std::isfinite(v) ? ordered_json(v) : ordered_json(nullptr); }
+using internal::Num;
 
 /// Member scenarios renamed "<scenario>_m<tag>" so that every name of the tuning set is unique.
 void AppendMember(const problem::Problem& p, const Eigen::VectorXd& x, std::uint64_t noise_stream,

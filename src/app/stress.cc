@@ -4,7 +4,7 @@
 #include <cmath>
 #include <sstream>
 
-#include <nlohmann/json.hpp>
+#include "app/json_util.h"
 
 #include "app/run_support.h"
 #include "tune/search_space.h"
@@ -15,7 +15,7 @@ namespace {
 
 using nlohmann::ordered_json;
 
-ordered_json Num(double v) { return std::isfinite(v) ? ordered_json(v) : ordered_json(nullptr); }
+using internal::Num;
 
 tune::TunerOptions OptionsOf(const StressInput& in) {
   const auto& s = in.problem.uncertainty.stress;
@@ -112,6 +112,8 @@ std::string StressJson(const StressResult& r) {
       "a worst-case search (falsification) over the declared class: a negative worst margin "
       "is a counterexample that worst.yaml replays; a positive one means only that this search "
       "found no violation, not that none exists";
+  j["controller"] = r.worst_problem.controller.type;
+  j["gains"] = internal::GainsJson(r.worst_problem.controller);
   j["seed"] = r.options.seed;
   j["threads"] = r.summary.threads;
   j["wall_seconds"] = r.wall_seconds;

@@ -12,6 +12,7 @@
 #include "certify/certificate.h"
 #include "certify/verify.h"
 #include "app/robust_tune.h"
+#include "app/json_util.h"
 #include "app/run_support.h"
 #include "cli/commands.h"
 #include "cli/progress.h"
@@ -38,20 +39,8 @@ struct TuneArgs {
   bool no_report = false;
 };
 
-ordered_json Num(double v) { return std::isfinite(v) ? ordered_json(v) : ordered_json(nullptr); }
-
-ordered_json GainsJson(const control::ControllerSpec& spec) {
-  control::ControllerSpec copy = spec;
-  ordered_json j;
-  for (const auto& b : control::GainBlocks(&copy)) {
-    if (b.size == 1) {
-      j[b.name] = b.data[0];
-    } else {
-      j[b.name] = std::vector<double>(b.data, b.data + b.size);
-    }
-  }
-  return j;
-}
+using app::internal::GainsJson;
+using app::internal::Num;
 
 ordered_json StageJson(const tune::StageResult& s) {
   return {{"algorithm", s.algorithm},

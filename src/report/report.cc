@@ -395,6 +395,7 @@ struct Builder {
                         " --out " + run.dir + ", then quadtune report " + run.dir},
                    ""});
     }
+    EnvelopeFindings(&f);
     // Tuning.
     if (tuned) {
       const auto c0 = NumAt(run.tune, "initial_cost"), c1 = NumAt(run.tune, "best_cost");
@@ -453,7 +454,17 @@ struct Builder {
     }
     const bool certified = certified_present && StrAt(run.certificate, "verdict") == "certified" &&
                            CertificateGainsMatch();
-    if (!bad.empty()) {
+    const bool class_holds = GuaranteeHolds();
+    if (!run.stress.is_null() || !run.guarantee.is_null()) {
+      v.question = "Can I fly these gains in the declared envelope?";
+    }
+    if (bad.empty() && warn.empty() && class_holds && !certified) {
+      v.mark = Mark::kGood;
+      v.answer = "Yes, with a probabilistic guarantee (not a proof): " +
+                 StrAt(run.guarantee, "statement") +
+                 ". Evidence level: class guarantee over the declared envelope" +
+                 (StressClean() ? ", and the worst-case search found no violation" : "") + ".";
+    } else if (!bad.empty()) {
       v.mark = Mark::kBad;
       v.answer = "No: " + Join(bad, "; ") + (warn.empty() ? "" : "; also " + Join(warn, "; ")) +
                  (certified_present ? "" : "; and no Theorem 1 certificate") + ".";
@@ -488,6 +499,79 @@ struct Builder {
     json["verdict"] = {{"mark", MarkName(v.mark)}, {"answer", v.answer}, {"items", items}};
   }
 
+  /// The class guarantee of this run's gains holds (guarantee.json, gains matching).
+  bool GuaranteeHolds() const {
+    return !run.guarantee.is_null() && BoolAt(run.guarantee, "holds") &&
+           GainsMatch(At(run.guarantee, "gains"));
+  }
+  /// The worst-case search of this run's gains found no violation.
+  bool StressClean() const {
+    return !run.stress.is_null() && !BoolAt(run.stress, "violated", true) &&
+           GainsMatch(At(run.stress, "gains"));
+  }
+
+  /// Verdict items of the assurance over the declared envelope (stress.json, guarantee.json).
+  /// Where a class guarantee holds, a Theorem 1 failure stays explained but is not the
+  /// headline: its item becomes information.
+  void EnvelopeFindings(std::vector<Finding>* f) {
+    if (!run.guarantee.is_null()) {
+      const ordered_json& g = run.guarantee;
+      if (!GainsMatch(At(g, "gains"))) {
+        f->push_back({{"Class guarantee", Mark::kWarn,
+                       run.guarantee_file + " is for other gains than problem.yaml's"},
+                      "the class guarantee is for other gains"});
+      } else if (BoolAt(g, "holds")) {
+        f->push_back({{"Class guarantee", Mark::kGood,
+                       StrAt(g, "statement") + " (probabilistic: i.i.d. draws from the declared "
+                       "distribution; " + run.guarantee_file + " lists the assumptions)"},
+                      ""});
+      } else {
+        const std::size_t v = At(g, "violating").size();
+        const std::string n = At(g, "n").is_number() ? std::to_string(At(g, "n").get<long long>()) : "?";
+        f->push_back({{"Class guarantee", Mark::kBad,
+                       std::to_string(v) + " of " + n + " members drawn from the declared envelope "
+                       "violate a requirement (smallest margin " +
+                           Opt(NumAt(At(g, "smallest_margin"), "margin"), "") + ", " +
+                           StrAt(At(g, "smallest_margin"), "binding") + "); each replays as a problem file"},
+                      std::to_string(v) + " of " + n + " members of the envelope violate a requirement"});
+      }
+    }
+    if (!run.stress.is_null()) {
+      const ordered_json& st = run.stress;
+      const ordered_json& w = At(At(st, "worst"), "outcome");
+      const std::string evals = At(st, "evaluations").is_number()
+                                    ? std::to_string(At(st, "evaluations").get<long long>())
+                                    : "?";
+      if (!GainsMatch(At(st, "gains"))) {
+        f->push_back({{"Worst case found", Mark::kWarn, run.stress_file + " is for other gains than problem.yaml's"},
+                      "the worst-case search is for other gains"});
+      } else if (BoolAt(st, "violated", true)) {
+        f->push_back({{"Worst case found", Mark::kBad,
+                       "a member of the envelope violates " + StrAt(w, "binding") + " (margin " +
+                           Opt(NumAt(w, "margin"), "") + ", found in " + evals +
+                           " evaluations); worst.yaml beside " + run.stress_file + " replays it"},
+                      "the worst-case search found a member of the envelope that violates " +
+                          StrAt(w, "binding")});
+      } else {
+        f->push_back({{"Worst case found", Mark::kGood,
+                       "no violation in " + evals + " evaluations; smallest margin " +
+                           Opt(NumAt(w, "margin"), "") + " (" + StrAt(w, "binding") +
+                           "): falsification, a search and not a proof"},
+                      ""});
+      }
+    }
+    if (GuaranteeHolds()) {
+      for (auto& x : *f) {
+        if (x.item.check == "Theorem 1" && x.item.mark == Mark::kBad) {
+          x.item.mark = Mark::kInfo;
+          x.item.finding += " (Theorem 1 reaches no practical filter constants; the class "
+                            "guarantee is the evidence for flying these gains)";
+          x.brief.clear();
+        }
+      }
+    }
+  }
+
   static std::string MarkName(Mark m) {
     switch (m) {
       case Mark::kGood: return "pass";
@@ -499,9 +583,12 @@ struct Builder {
     return "";
   }
 
-  bool CertificateGainsMatch() const {
-    if (!p || p->controller.type != "dob_dsc") return true;
-    const ordered_json& g = At(run.certificate, "gains");
+  bool CertificateGainsMatch() const { return GainsMatch(At(run.certificate, "gains")); }
+
+  /// Whether a run file's recorded gains ({"K1": [..], ...}) are problem.yaml's (true when
+  /// either is missing: nothing to contradict).
+  bool GainsMatch(const ordered_json& g) const {
+    if (!p) return true;
     if (!g.is_object()) return true;
     control::ControllerSpec spec = p->controller;
     for (const auto& b : control::GainBlocks(&spec)) {
@@ -995,6 +1082,104 @@ struct Builder {
       unbounded = unbounded || BoolAt(At(At(run.certificate, "constants"), k), "unbounded");
     }
     return unbounded ? "n/a (not finite: the suprema are unbounded)" : "n/a (not finite)";
+  }
+
+  /// Stress and class-guarantee results (stress.json, guarantee.json): the assurance levels
+  /// side by side, and the figures of each.
+  void AssuranceSection() {
+    if (run.stress.is_null() && run.guarantee.is_null()) return;
+    Section s{"assurance", "Assurance over the declared envelope", {}};
+    s.Paragraph("What each level shows, strongest first: a Theorem 1 certificate (a proof for the "
+                "paper's plant, in its region); a class guarantee (probabilistic: with confidence "
+                "1 - beta at most a share epsilon of the declared class violates a requirement, "
+                "from N i.i.d. runs); a worst-case search (falsification: a counterexample when it "
+                "finds one, otherwise only a margin); nominal runs only.");
+    Table t{"assurance-table", "Assurance levels of these gains", {"Level", "Result", "Evidence"}, {}, ""};
+    if (certified_present) {
+      const std::string v = StrAt(run.certificate, "verdict", "unknown");
+      t.rows.push_back({C("Theorem 1 certificate"),
+                        C(v, v == "certified" ? Mark::kGood : v == "not_certified" ? Mark::kBad : Mark::kWarn),
+                        C(StrAt(At(run.certificate, "claim"), "strength", "-") + " (certificate.json)")});
+    }
+    if (!run.guarantee.is_null()) {
+      const ordered_json& g = run.guarantee;
+      const bool holds = BoolAt(g, "holds");
+      t.rows.push_back({C("Class guarantee"), C(holds ? "holds" : "not established", holds ? Mark::kGood : Mark::kBad),
+                        C(StrAt(g, "statement"))});
+    }
+    if (!run.stress.is_null()) {
+      const ordered_json& st = run.stress;
+      const bool violated = BoolAt(st, "violated", true);
+      const ordered_json& w = At(At(st, "worst"), "outcome");
+      t.rows.push_back({C("Worst case found"),
+                        C(violated ? "violation found" : "none found", violated ? Mark::kBad : Mark::kGood),
+                        C("smallest margin " + Opt(NumAt(w, "margin"), "") + " (" + StrAt(w, "binding") + ") in " +
+                          (At(st, "evaluations").is_number() ? std::to_string(At(st, "evaluations").get<long long>()) : "?") +
+                          " evaluations, seed " + (At(st, "seed").is_number() ? std::to_string(At(st, "seed").get<long long>()) : "?"))});
+    }
+    s.AddTable(t);
+    if (!run.guarantee.is_null()) {
+      std::vector<std::string> a;
+      for (const auto& x : At(run.guarantee, "assumptions")) {
+        if (x.is_string()) a.push_back(x.get<std::string>());
+      }
+      if (!a.empty()) {
+        s.Subheading("Assumptions of the class guarantee");
+        s.List(a);
+      }
+    }
+    if (!run.stress.is_null()) {
+      Series steps{"worst margin so far", {}, {}, SeriesKind::kSteps, 6};
+      Series all{"evaluated members", {}, {}, SeriesKind::kPoints, 1};
+      long long k = 0;
+      for (const auto& e : At(run.stress, "evaluations_list")) {
+        const auto m = NumAt(e, "margin");
+        if (m) {
+          all.x.push_back(static_cast<double>(k));
+          all.y.push_back(*m);
+        }
+        ++k;
+      }
+      for (const auto& c : At(run.stress, "convergence")) {
+        const auto m = NumAt(c, "worst_margin");
+        if (m && At(c, "evaluation").is_number()) {
+          steps.x.push_back(At(c, "evaluation").get<double>());
+          steps.y.push_back(*m);
+        }
+      }
+      if (!steps.x.empty()) {
+        steps.x.push_back(static_cast<double>(std::max<long long>(k - 1, 0)));
+        steps.y.push_back(steps.y.back());
+        Panel pn{"smallest requirement margin against evaluations", "evaluation", "margin (> 0: met)",
+                 {all, steps}, false, false, false, {}, {}};
+        FigureSpec f{"stress_convergence", "Worst-case search", "", 1, 1, 900, 460, {pn}};
+        f.caption = "Each evaluated member's smallest margin and the worst so far; below zero a "
+                    "requirement is violated. A search: the worst member found, not the worst that exists.";
+        AddFigure(s, f);
+      }
+    }
+    if (!run.guarantee.is_null()) {
+      std::vector<double> margins;
+      for (const auto& m : At(run.guarantee, "members")) {
+        if (const auto v = NumAt(m, "margin")) margins.push_back(*v);
+      }
+      std::sort(margins.begin(), margins.end());
+      if (!margins.empty()) {
+        Series ms{"members, sorted", {}, {}, SeriesKind::kPoints, 2};
+        for (std::size_t i = 0; i < margins.size(); ++i) {
+          ms.x.push_back(static_cast<double>(i + 1) / static_cast<double>(margins.size()));
+          ms.y.push_back(margins[i]);
+        }
+        Decimate(&ms.x, &ms.y, 2000);
+        Panel pn{"smallest margin of each drawn member", "share of members (sorted by margin)",
+                 "margin (> 0: met)", {ms}, false, false, false, {}, {}};
+        FigureSpec f{"guarantee_margins", "Class guarantee: margins of the drawn members", "", 1, 1, 900, 460, {pn}};
+        f.caption = "The empirical distribution of the members' smallest margins; the members below zero "
+                    "violate a requirement.";
+        AddFigure(s, f);
+      }
+    }
+    doc.sections.push_back(std::move(s));
   }
 
   void Certificate() {
@@ -2048,6 +2233,7 @@ struct Builder {
     GoalsSection();
     Tuning();
     Certificate();
+    AssuranceSection();
     Figures();
     Notes();
     json["schema_version"] = 1;

@@ -303,6 +303,19 @@ RunData LoadRun(const std::string& dir, bool simulate) {
     if (std::string(name) == "tune.json") r.tune = std::move(j);
     if (std::string(name) == "certificate.json") r.certificate = std::move(j);
   }
+  for (const char* kind : {"stress", "guarantee"}) {
+    const std::string file = std::string(kind) + ".json";
+    for (const fs::path& f : {d / file, d / kind / file}) {
+      if (!fs::exists(f)) continue;
+      ordered_json j = ReadJson(f);
+      if (!j.is_object()) throw InputError(f.string() + ": expected a JSON object");
+      const std::string rel = fs::relative(f, d).string();
+      r.inputs.push_back(rel);
+      (std::string(kind) == "stress" ? r.stress : r.guarantee) = std::move(j);
+      (std::string(kind) == "stress" ? r.stress_file : r.guarantee_file) = rel;
+      break;
+    }
+  }
   if (!r.certificate.is_null() && fs::exists(d / "lyapunov.csv")) {
     r.lyapunov = ParseLyapunovCsv(ReadText(d / "lyapunov.csv"), (d / "lyapunov.csv").string());
     r.inputs.push_back("lyapunov.csv");

@@ -53,6 +53,11 @@ struct RunData {
   nlohmann::ordered_json metrics;      ///< null when absent.
   nlohmann::ordered_json tune;         ///< null when absent.
   nlohmann::ordered_json certificate;  ///< null when absent.
+  /// quadtune stress / guarantee results: the run's own stress.json / guarantee.json, else
+  /// those of its stress/ and guarantee/ subdirectories (`quadtune stress P --gains
+  /// RUN/gains.yaml --out RUN/stress`); null when absent. `*_file` is where each was read.
+  nlohmann::ordered_json stress, guarantee;
+  std::string stress_file, guarantee_file;
   std::vector<LyapunovRun> lyapunov;   ///< lyapunov.csv of verify (empty when absent).
   /// A reproduce run: reproduce.json (null for other runs), RB-SMC's metrics
   /// (rb_smc_metrics.json) and resolved problem with its tuned gains (rb_smc_problem.yaml).
