@@ -74,13 +74,16 @@ case "${1:-}" in
     stage "bench: tuning, certificate, scaling (tests/bench/tune_bench.cc)"
     QUADTUNE_SOURCE_DIR="$PWD" ./build/release/tests/bench/quadtune_tune_bench \
         --benchmark_out=out/bench/tune.json --benchmark_out_format=json
+    stage "bench: stress and class guarantee (tests/bench/assurance_bench.cc)"
+    QUADTUNE_SOURCE_DIR="$PWD" ./build/release/tests/bench/quadtune_assurance_bench \
+        --benchmark_out=out/bench/assurance.json --benchmark_out_format=json
     stage "bench: NumPy/SciPy reference (tests/bench/numpy_paper.py)"
     /usr/bin/python3 tests/bench/numpy_paper.py --repetitions 2 > out/bench/numpy.json.tmp
     mv out/bench/numpy.json.tmp out/bench/numpy.json
     stage "bench: table and scaling figure"
     /usr/bin/python3 tests/bench/bench_table.py out/bench
     gnuplot -e "dir='out/bench'" tests/bench/scaling.gp
-    echo "setup.sh: wrote out/bench/{simulation,tune,numpy}.json, table.md, scaling.svg"
+    echo "setup.sh: wrote out/bench/{simulation,tune,assurance,numpy}.json, table.md, scaling.svg"
     ;;
   test)
     # README "Reliability": each stage fails the run on its own; all three always run in CI.

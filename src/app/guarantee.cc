@@ -161,12 +161,18 @@ std::string GuaranteeJson(const GuaranteeResult& r) {
   j["smallest_margin"] = {{"member", w.index}, {"margin", Num(w.margin)},
                           {"binding", r.requirements[static_cast<std::size_t>(w.binding)].name},
                           {"problem_file", "worst.yaml"}};
-  // Per requirement: the smallest margin over the members (how close the class came).
+  // Per requirement: the smallest margin over the members (how close the class came) and how
+  // many members violate it (a member may violate several).
   ordered_json per = ordered_json::array();
   for (std::size_t q = 0; q < r.requirements.size(); ++q) {
     double lo = std::numeric_limits<double>::infinity();
-    for (const auto& m : r.members) lo = std::min(lo, m.margins[q]);
-    per.push_back({{"requirement", r.requirements[q].name}, {"smallest_margin", Num(lo)}});
+    long long violations = 0;
+    for (const auto& m : r.members) {
+      lo = std::min(lo, m.margins[q]);
+      violations += !(m.margins[q] > 0.0);
+    }
+    per.push_back({{"requirement", r.requirements[q].name}, {"smallest_margin", Num(lo)},
+                   {"violations", violations}});
   }
   j["per_requirement"] = per;
   ordered_json members = ordered_json::array();

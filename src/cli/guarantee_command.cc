@@ -70,7 +70,15 @@ int RunGuaranteeCommand(const GuaranteeArgs& a, Context& ctx) {
           << r.threads << " threads, " << r.wall_seconds << " s\n  " << r.statement << "\n";
   std::snprintf(buf, sizeof buf, "  smallest margin %.6g at member %lld (%s)\n", worst.margin,
                 worst.index, r.requirements[static_cast<std::size_t>(worst.binding)].name.c_str());
-  ctx.out << buf << "  assumptions:\n";
+  ctx.out << buf;
+  for (std::size_t q = 0; q < r.requirements.size(); ++q) {
+    long long v = 0;
+    for (const auto& m : r.members) v += !(m.margins[q] > 0.0);
+    std::snprintf(buf, sizeof buf, "    %-44s violated by %lld of %lld\n",
+                  r.requirements[q].name.c_str(), v, r.n);
+    ctx.out << buf;
+  }
+  ctx.out << "  assumptions:\n";
   for (const auto& s : r.assumptions) ctx.out << "    - " << s << "\n";
   ctx.out << "wrote " << dir.File("guarantee.json") << ", " << dir.File("worst.yaml") << "\n";
   WriteReportAfterRun(a.out_dir, a.no_report, ctx);
