@@ -199,7 +199,9 @@ MemberOutcome Margins(const std::vector<RequirementSpec>& requirements,
       worst = std::max(worst, cost::GoalMetricValue(s.metrics, r.metric));
       any = true;
     }
-    out.margins.push_back(any ? 1.0 - worst / r.max : completes);
+    // Graded margins are floored at -kFailurePenalty so that a failed run (completes <=
+    // -kFailurePenalty) stays the worst outcome even against an absurd metric value.
+    out.margins.push_back(any ? std::max(1.0 - worst / r.max, -cost::kFailurePenalty) : completes);
   }
   out.margin = out.margins.front();
   out.worst_requirement = 0;

@@ -126,10 +126,11 @@ struct RequirementSpec {
                                                         const cost::ObjectiveOptions& goals);
 
 /// Margins of one member: per requirement, positive = met, normalised as goals are:
-/// 1 - value / max with value the worst over the scenarios that completed. "completes" is 1
-/// when every run completed and -kFailurePenalty (2 - t_end / T) for the earliest failure
-/// otherwise (below any graded margin, and worse the earlier the run fails); a metric of a
-/// member whose runs all failed takes that margin too.
+/// 1 - value / max with value the worst over the scenarios that completed, floored at
+/// -kFailurePenalty. "completes" is 1 when every run completed and -kFailurePenalty
+/// (2 - t_end / T) for the earliest failure otherwise (so at or below every graded margin, and
+/// worse the earlier the run fails); a metric of a member whose runs all failed takes that
+/// margin too.
 struct MemberOutcome {
   std::vector<double> margins;  ///< In the order of Requirements().
   double margin = 0.0;          ///< The smallest.

@@ -700,12 +700,49 @@ Problem Load(const std::string& text, const std::string& file_name) {
       r.ErrorAt("tuning.robust", "robust tuning draws members of the uncertainty class: the "
                                  "problem needs an uncertainty: section");
     }
-    // The sampled loop's control rate against the fastest signal of every scenario.
+    // Every member of the class must be a problem that loads (stress and guarantee write them
+    // out): roll and pitch offsets must keep |phi|, |theta| below 90 degrees in every scenario.
+    if (p.uncertainty.present) {
+      for (const auto& q : p.uncertainty.parameters) {
+        if (q.target != assure::Target::kInitialAttitude || q.index > 1) continue;
+        const double reach = std::max(std::abs(q.min), std::abs(q.max)) * kPi / 180.0;
+        for (std::size_t i = 0; i < p.scenarios.size(); ++i) {
+          const double q0 = std::abs(p.scenarios[i].initial.q[q.index]);
+          if (!(q0 + reach < kPi / 2)) {
+            r.ErrorAt("uncertainty.initial_state.q_deg",
+                      std::string("expected offsets that keep |") + (q.index == 0 ? "phi" : "theta") +
+                          "| < 90 degrees: " + Num(q0 * 180.0 / kPi) + " degrees in " +
+                          Index("scenarios", i) + " plus up to " + Num(reach * 180.0 / kPi) +
+                          " reaches the singularity of (5)");
+            break;
+          }
+        }
+      }
+    }
+    // The sampled loop's control rate against the fastest signal of every scenario (and of the
+    // class's fastest member: every frequency and time scale at its largest).
     if (sim_known.loop && sim_known.control_rate && p.simulation.loop == sim::LoopType::kSampled) {
       HighestFrequency worst;
       for (std::size_t i = 0; i < p.scenarios.size(); ++i) {
         const HighestFrequency h = HighestFrequencyOf(p.scenarios[i], Index("scenarios", i));
         if (h.hz > worst.hz) worst = h;
+      }
+      if (p.uncertainty.present && r.errors().empty()) {
+        Eigen::VectorXd x = p.uncertainty.NominalMember();
+        for (std::size_t k = 0; k < p.uncertainty.parameters.size(); ++k) {
+          const auto& q = p.uncertainty.parameters[k];
+          if (q.target == assure::Target::kFrequencyScale ||
+              q.target == assure::Target::kReferenceTimeScale) {
+            x[static_cast<Eigen::Index>(k)] = q.max;
+          }
+        }
+        const auto fastest = assure::MemberScenarios(p.scenarios, p.uncertainty, x);
+        for (std::size_t i = 0; i < fastest.size(); ++i) {
+          const HighestFrequency h = HighestFrequencyOf(
+              fastest[i], "the class's fastest member (uncertainty: frequency_scale and time_scale "
+                          "at their max) of " + Index("scenarios", i));
+          if (h.hz > worst.hz) worst = h;
+        }
       }
       const double rate = 1.0 / p.simulation.control_period;
       const double need = kControlRateOverSignalFrequency * worst.hz;

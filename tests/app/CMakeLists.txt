@@ -1,0 +1,5 @@
+# The stress and guarantee use cases (src/app) on short hover problems: planted classes whose
+# outcome is known, determinism across thread counts, replay of the worst member, and the
+# falsifier against random sampling.
+quadtune_add_test(app_assurance_test SOURCES assurance_test.cc
+  LIBS quadtune::app nlohmann_json::nlohmann_json)
