@@ -1,0 +1,17 @@
+# Tuned by quadtune 0.1.0 from problems/quad_450_envelope.yaml (robust tuning, 3 rounds)
+# Run: quadtune tune problems/quad_450_envelope.yaml --out DIR --quiet --no-report
+# (tuning.seed 1, tuning.robust seed 1; 1496 evaluations, 457 s on 2 cores). Judged in
+# reports/assurance/quad_450.md.
+# Gains for quadtune simulate/verify --gains FILE.
+controller:
+  type: dob_dsc
+  gains:
+    K1: [18.415627859105616, 18.415627859105616, 18.415627859105616]
+    K2: [1.5531727490682725, 1.5531727490682725, 1.5531727490682725]
+    K3: [1.5684866471772925, 1.5684866471772925, 1.5684866471772925]
+    L1: [8.8013262174589606, 8.8013262174589606, 8.8013262174589606]
+    L2: [1.7887543306369957, 1.7887543306369957, 1.7887543306369957]
+    Gamma_p: [0.5247819836068992, 0.5247819836068992, 0.5247819836068992]
+    Gamma1: [0.032117738168596144, 0.032117738168596144]
+    Gamma2: [0.0082006826698524278, 0.0082006826698524278, 0.0082006826698524278]
+    eps2: 0.5
