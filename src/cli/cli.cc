@@ -1,6 +1,10 @@
 #include "cli/cli.h"
 
 #include <algorithm>
+#include <cerrno>
+#include <cstdlib>
+
+#include <algorithm>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -13,6 +17,28 @@
 #include "report/report.h"
 
 namespace quadtune::cli {
+
+int CheckedThreads(long long threads, bool zero_means_all) {
+  const long long lo = zero_means_all ? 0 : 1;
+  if (threads < lo || threads > kMaxThreads) {
+    throw InputError("--threads: expected an integer in [" + std::to_string(lo) + ", " +
+                     std::to_string(kMaxThreads) + "]" + (zero_means_all ? " (0: all cores)" : "") +
+                     ", got " + std::to_string(threads));
+  }
+  return static_cast<int>(threads);
+}
+
+std::optional<std::uint64_t> ParseSeed(const std::string& text) {
+  if (text.empty()) return std::nullopt;
+  const bool digits = std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
+  errno = 0;
+  char* end = nullptr;
+  const unsigned long long v = digits ? std::strtoull(text.c_str(), &end, 10) : 0;
+  if (!digits || errno == ERANGE || end == nullptr || *end != '\0') {
+    throw InputError("--seed: expected an integer in [0, 18446744073709551615], got '" + text + "'");
+  }
+  return static_cast<std::uint64_t>(v);
+}
 
 problem::Problem LoadProblemWithGains(const std::string& problem_file,
                                       const std::string& gains_file) {

@@ -2,7 +2,9 @@
 // parsing. Actions return an exit code and throw InputError for bad input.
 #pragma once
 
+#include <cstdint>
 #include <functional>
+#include <optional>
 #include <ostream>
 #include <string>
 
@@ -45,6 +47,16 @@ void AddNoReportFlag(CLI::App* cmd, bool* no_report);
 /// cannot be written (gnuplot missing, say) does not undo the results: the reason goes to
 /// ctx.err with the command that writes the report later, and the function returns false.
 bool WriteReportAfterRun(const std::string& run_dir, bool no_report, Context& ctx);
+
+/// More threads than this are refused: OpenMP cannot start hundreds of thousands of threads, and
+/// on any machine quadtune targets nothing is gained beyond the core count.
+inline constexpr long long kMaxThreads = 256;
+/// `--threads` checked: 0 (all cores, only when `zero_means_all`) to kMaxThreads; InputError
+/// naming the option and the range otherwise.
+int CheckedThreads(long long threads, bool zero_means_all = true);
+/// `--seed` read at full width: an integer in [0, 2^64 - 1], nothing else (no sign, no
+/// fraction, no wrap-around); empty text means "the problem's seed" (nullopt).
+std::optional<std::uint64_t> ParseSeed(const std::string& text);
 
 /// Loads the problem and, if `gains_file` is not empty, replaces its controller by the file's.
 problem::Problem LoadProblemWithGains(const std::string& problem_file,

@@ -19,17 +19,17 @@ constexpr std::size_t kMaxViolationFiles = 20;
 
 struct GuaranteeArgs {
   std::string problem_file, gains_file, out_dir = "out/guarantee";
-  int threads = 0;
+  long long threads = 0;
   std::optional<double> epsilon, beta;
-  std::optional<long long> violations, seed;
+  std::optional<long long> violations;
+  std::string seed;
   bool no_report = false;
 };
 
 int RunGuaranteeCommand(const GuaranteeArgs& a, Context& ctx) {
   app::GuaranteeInput in;
   in.problem = LoadProblemWithGains(a.problem_file, a.gains_file);
-  if (a.threads < 0) throw InputError("--threads: expected a number >= 0, got " + std::to_string(a.threads));
-  in.threads = a.threads;
+  in.threads = CheckedThreads(a.threads);
   in.epsilon = a.epsilon;
   in.beta = a.beta;
   if (a.violations) {
@@ -38,10 +38,7 @@ int RunGuaranteeCommand(const GuaranteeArgs& a, Context& ctx) {
     }
     in.violations = static_cast<int>(*a.violations);
   }
-  if (a.seed) {
-    if (*a.seed < 0) throw InputError("--seed: expected an integer >= 0, got " + std::to_string(*a.seed));
-    in.seed = static_cast<std::uint64_t>(*a.seed);
-  }
+  in.seed = ParseSeed(a.seed);
   const app::GuaranteeResult r = app::RunGuarantee(in);
 
   report::OutputDir dir(a.out_dir);

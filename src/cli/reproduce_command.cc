@@ -28,7 +28,7 @@ struct ReproduceArgs {
   std::string dob_problem = "problems/ha_park_2022.yaml";
   std::string rbsmc_problem = "problems/ha_park_2022_rbsmc.yaml";
   std::string out_dir = "out/reproduce";
-  int threads = 0;
+  long long threads = 0;
   int budget = 600;
   bool quiet = false;
   bool no_report = false;
@@ -80,6 +80,7 @@ const scenario::Scenario& Find(const problem::Problem& p, const std::string& nam
 }
 
 int RunReproduce(const ReproduceArgs& a, Context& ctx) {
+  (void)CheckedThreads(a.threads);  // refused before any work
   const auto t0 = std::chrono::steady_clock::now();
   const problem::Problem dob = problem::LoadProblemFile(a.dob_problem);
   const problem::Problem rb = problem::LoadProblemFile(a.rbsmc_problem);
@@ -117,7 +118,7 @@ int RunReproduce(const ReproduceArgs& a, Context& ctx) {
                                          goals};
   const tune::SearchSpace space(rb.tuning.parameters);
   tune::TunerOptions options = rb.tuning.tuner;
-  options.threads = a.threads;
+  options.threads = CheckedThreads(a.threads);
   long long total = 0;
   for (const auto& s : options.stages) total += s.evaluations;
   for (auto& s : options.stages) {

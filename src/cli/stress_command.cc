@@ -17,9 +17,9 @@ namespace {
 
 struct StressArgs {
   std::string problem_file, gains_file, out_dir = "out/stress";
-  int threads = 0;
+  long long threads = 0;
   long long budget = 0;
-  long long seed = -1;
+  std::string seed;
   bool resume = false, quiet = false, no_report = false;
 };
 
@@ -27,11 +27,9 @@ int RunStressCommand(const StressArgs& a, Context& ctx) {
   app::StressInput in;
   in.problem = LoadProblemWithGains(a.problem_file, a.gains_file);
   (void)app::RequirementsOf(in.problem);  // the section must exist before a directory is made
-  if (a.threads < 0) throw InputError("--threads: expected a number >= 0, got " + std::to_string(a.threads));
-  in.threads = a.threads;
+  in.threads = CheckedThreads(a.threads);
   if (a.budget != 0) in.budget = a.budget;
-  if (a.seed < -1) throw InputError("--seed: expected an integer >= 0, got " + std::to_string(a.seed));
-  if (a.seed >= 0) in.seed = static_cast<std::uint64_t>(a.seed);
+  in.seed = ParseSeed(a.seed);
   const std::string fingerprint = app::StressFingerprint(in);  // validates --budget
 
   report::OutputDir dir(a.out_dir);

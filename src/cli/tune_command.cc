@@ -31,9 +31,9 @@ struct TuneArgs {
   std::string problem_file;
   std::string gains_file;
   std::string out_dir = "out/tune";
-  int threads = 0;
+  long long threads = 0;
   long long budget = 0;
-  long long seed = -1;
+  std::string seed;
   bool resume = false;
   bool quiet = false;
   bool no_report = false;
@@ -86,9 +86,8 @@ int RunTune(const TuneArgs& a, Context& ctx) {
                      "tuning: {gains, goals, stages} (see problems/ha_park_2022_tune.yaml)");
   }
   tune::TunerOptions options = p.tuning.tuner;
-  if (a.threads < 0) throw InputError("--threads: expected a number >= 0");
-  options.threads = a.threads;
-  if (a.seed >= 0) options.seed = static_cast<std::uint64_t>(a.seed);
+  options.threads = CheckedThreads(a.threads);
+  if (const auto seed = ParseSeed(a.seed)) options.seed = *seed;
   if (a.budget != 0) app::ScaleStagesToBudget(a.budget, "--budget", &options);
   const tune::SearchSpace space(p.tuning.parameters);
   const Eigen::VectorXd x0 = space.Extract(p.controller);

@@ -20,7 +20,7 @@ struct VerifyArgs {
   std::string mode;
   std::string evidence;
   std::string out_dir = "out/verify";
-  int threads = 1;
+  long long threads = 1;
   bool no_report = false;
 };
 
@@ -30,7 +30,7 @@ int RunVerify(const VerifyArgs& a, Context& ctx) {
     throw InputError("controller.type: Theorem 1 is about the DOB-DSC law; got '" +
                      p.controller.type + "' (verify needs type dob_dsc)");
   }
-  certify::VerifyInput in = problem::VerifyInputOf(p, a.threads);
+  certify::VerifyInput in = problem::VerifyInputOf(p, CheckedThreads(a.threads, false));
   if (!a.mode.empty()) {
     const auto m = certify::ParseMode(a.mode);
     if (!m) throw InputError("--mode: expected strict or paper, got '" + a.mode + "'");
@@ -43,7 +43,6 @@ int RunVerify(const VerifyArgs& a, Context& ctx) {
     }
     in.options.evidence = *e;
   }
-  if (a.threads < 1) throw InputError("--threads: expected an integer >= 1");
   const certify::Certificate cert = certify::Verify(in);
   report::OutputDir dir(a.out_dir);
   dir.Stage("certificate.json", certify::CertificateJson(cert));

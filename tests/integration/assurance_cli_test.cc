@@ -144,6 +144,36 @@ TEST(StressCli, BadRequestsExit2AndWriteNothing) {
   EXPECT_TRUE(d.Entries().empty()) << "a refused request left files behind";
 }
 
+// Issue 16's class "silently wrong": numbers from the command line are read at full width and
+// range-checked; nothing is truncated, wrapped, clamped or ignored, and nothing is written.
+TEST(CommandLineNumbers, AreRangeCheckedNotTruncatedOrIgnored) {
+  TempDir d;
+  const std::string out = " --out " + (d / "o").string();
+  const struct {
+    std::string args, says;
+  } cases[] = {
+      {"tune problems/smoke.yaml --threads 100000", "--threads: expected an integer in [0, 256]"},
+      {"tune problems/smoke.yaml --threads -1", "--threads"},
+      {"tune problems/smoke.yaml --seed -5", "--seed: expected an integer in [0, 18446744073709551615], got '-5'"},
+      {"tune problems/smoke.yaml --seed 18446744073709551616", "got '18446744073709551616'"},
+      {"tune problems/smoke.yaml --seed 1.5", "--seed"},
+      {"tune problems/smoke.yaml --budget 10000000000", "--budget: expected a number of evaluations in [1, 1000000000]"},
+      {"tune problems/smoke.yaml --budget -3", "--budget"},
+      {std::string("stress ") + kProblem + " --threads 300", "--threads"},
+      {std::string("stress ") + kProblem + " --seed -1", "--seed"},
+      {std::string("guarantee ") + kProblem + " --seed x", "--seed"},
+      {std::string("guarantee ") + kProblem + " --violations 100000", "--violations"},
+      {"verify problems/smoke.yaml --threads 0", "--threads: expected an integer in [1, 256]"},
+      {"reproduce --threads 100000", "--threads"},
+  };
+  for (const auto& c : cases) {
+    const auto r = Quadtune(c.args + out);
+    EXPECT_EQ(r.exit_code, 2) << r.Describe();
+    EXPECT_NE(r.err.find(c.says), std::string::npos) << c.args << "\n" << r.err;
+  }
+  EXPECT_TRUE(d.Entries().empty()) << "a refused request left files behind";
+}
+
 TEST(GuaranteeCli, NVerdictAndExitCodeAgreeAndThreadsDoNotMatter) {
   TempDir a, b;
   const int ra = ExitCodeOf(std::string("guarantee ") + kProblem + " --no-report --threads 1 --out " + (a / "o").string());
