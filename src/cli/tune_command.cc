@@ -90,6 +90,16 @@ int RunTune(const TuneArgs& a, Context& ctx) {
   if (const auto seed = ParseSeed(a.seed)) options.seed = *seed;
   if (a.budget != 0) app::ScaleStagesToBudget(a.budget, "--budget", &options);
   const tune::SearchSpace space(p.tuning.parameters);
+  // --gains may bring another controller than the one the tuning section names gains of.
+  ThrowIfAny([&] {
+    auto errors = space.Validate(p.controller, "tuning.gains.");
+    for (auto& e : errors) {
+      e.file = p.source_file;
+      e.message += " (the controller is '" + p.controller.type + "'" +
+                   (a.gains_file.empty() ? "" : ", from --gains " + a.gains_file) + ")";
+    }
+    return errors;
+  }());
   const Eigen::VectorXd x0 = space.Extract(p.controller);
   for (int i = 0; i < space.size(); ++i) {
     const auto& q = space.parameters()[static_cast<std::size_t>(i)];

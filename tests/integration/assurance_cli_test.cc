@@ -174,6 +174,19 @@ TEST(CommandLineNumbers, AreRangeCheckedNotTruncatedOrIgnored) {
   EXPECT_TRUE(d.Entries().empty()) << "a refused request left files behind";
 }
 
+// Issue 16's class "crashes": tune with --gains of another controller than the one the tuning
+// section tunes was an abort on an internal check (exit 134); now a clear input error.
+TEST(CommandLineNumbers, GainsOfAnotherControllerAreAnInputErrorNotACrash) {
+  TempDir d;
+  const auto r = Quadtune("tune problems/smoke.yaml --gains tests/data/assure/rb_smc_gains.yaml --out " +
+                          (d / "o").string());
+  EXPECT_TRUE(r.exited) << r.Describe();
+  EXPECT_EQ(r.exit_code, 2) << r.Describe();
+  EXPECT_NE(r.err.find("tuning.gains.K1: no gain 'K1' in controller 'rb_smc'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("from --gains tests/data/assure/rb_smc_gains.yaml"), std::string::npos) << r.err;
+  EXPECT_TRUE(d.Entries().empty());
+}
+
 TEST(GuaranteeCli, NVerdictAndExitCodeAgreeAndThreadsDoNotMatter) {
   TempDir a, b;
   const int ra = ExitCodeOf(std::string("guarantee ") + kProblem + " --no-report --threads 1 --out " + (a / "o").string());
