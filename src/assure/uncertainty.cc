@@ -161,7 +161,7 @@ std::vector<scenario::Scenario> MemberScenarios(const std::vector<scenario::Scen
 std::vector<RequirementSpec> Requirements(const UncertaintyClass& u,
                                           const cost::ObjectiveOptions& goals) {
   std::vector<RequirementSpec> out;
-  out.push_back({.name = "completes", .metric = "", .max = 0.0});
+  out.push_back({.name = "every run completes (the vehicle is not lost)", .metric = "", .max = 0.0});
   if (u.hard_goals) {
     for (const auto& g : goals.goals) {
       if (g.hard) {

@@ -118,7 +118,7 @@ struct UncertaintyClass {
 /// What every member must meet, flattened: the runs completing, then the problem's hard goals
 /// (if asked), then the class's own bounds.
 struct RequirementSpec {
-  std::string name;    ///< "completes", "hard goal saturation_fraction <= 1e-06", ...
+  std::string name;    ///< "every run completes (...)", "hard goal saturation_fraction <= 1e-06", ...
   std::string metric;  ///< Empty for "completes".
   double max = 0.0;
 };

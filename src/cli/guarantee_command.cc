@@ -60,6 +60,9 @@ int RunGuaranteeCommand(const GuaranteeArgs& a, Context& ctx) {
   }
   dir.Stage("metrics.json", report::MetricsJson(worst_problem.name, worst_problem.controller.type, runs));
   dir.Stage("problem.yaml", problem::SaveProblemString(worst_problem));
+  // The problem as written (the nominal member) with the same gains: the report overlays it.
+  dir.Stage("nominal.yaml", problem::SaveProblemString(app::MemberProblem(
+                                in.problem, in.problem.uncertainty.NominalMember(), 0, "nominal")));
   dir.Commit();
 
   char buf[256];

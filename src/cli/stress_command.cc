@@ -51,6 +51,9 @@ int RunStressCommand(const StressArgs& a, Context& ctx) {
   }
   dir.Stage("metrics.json", report::MetricsJson(r.worst_problem.name, r.worst_problem.controller.type, runs));
   dir.Stage("problem.yaml", problem::SaveProblemString(r.worst_problem));
+  // The problem as written (the nominal member) with the same gains: the report overlays it.
+  dir.Stage("nominal.yaml", problem::SaveProblemString(app::MemberProblem(
+                                in.problem, in.problem.uncertainty.NominalMember(), 0, "nominal")));
   dir.Commit();
 
   char buf[512];

@@ -347,6 +347,20 @@ RunData LoadRun(const std::string& dir, bool simulate) {
     t.source = "simulated by the report from problem.yaml with tune.json initial_gains";
     r.traces.push_back(std::move(t));
   }
+  // A stress or guarantee run: its problem.yaml and trace.csv are the worst member's; the
+  // nominal member (nominal.yaml: the problem as written, same gains) is overlaid.
+  const bool assurance_run = fs::exists(d / "stress.json") || fs::exists(d / "guarantee.json");
+  if (assurance_run && !r.traces.empty()) r.traces.front().label = "worst member";
+  if (assurance_run && simulate && fs::exists(d / "nominal.yaml")) {
+    const problem::Problem nominal = problem::LoadProblemFile((d / "nominal.yaml").string());
+    if (!nominal.scenarios.empty()) {
+      TraceTable t = SimulateTrace(nominal, nominal.controller);
+      t.label = "nominal member";
+      t.source = "simulated by the report from nominal.yaml (the problem as written)";
+      r.traces.push_back(std::move(t));
+      r.inputs.push_back("nominal.yaml");
+    }
+  }
   if (r.traces.empty() && r.problem) {
     r.notes.push_back("no trace.csv in the run: the time-response figures are left out");
   }

@@ -590,7 +590,8 @@ std::vector<RequirementSpec> ThreeRequirements() {
 TEST(Requirements, CompletesThenHardGoalsThenTheClasssBounds) {
   const std::vector<RequirementSpec> r = ThreeRequirements();
   ASSERT_EQ(r.size(), 4u);
-  EXPECT_EQ(r[0].name, "completes");
+  EXPECT_EQ(r[0].name, "every run completes (the vehicle is not lost)");
+  EXPECT_TRUE(r[0].metric.empty());
   EXPECT_EQ(r[0].metric, "");
   EXPECT_EQ(r[1].metric, "saturation_fraction");
   EXPECT_EQ(r[1].max, 1e-6);
