@@ -12,3 +12,9 @@ endforeach()
 if(QUADTUNE_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)
 endif()
+# The layering of src/ (README "Layout"): every include goes down the module order, and
+# third-party headers stay in their modules. A plain script, so that it also runs without a build.
+add_test(NAME layering.includes COMMAND bash ${PROJECT_SOURCE_DIR}/cmake/check_layers.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(layering.includes PROPERTIES LABELS unit TIMEOUT 60)
+add_test(NAME layering.detects_planted_faults COMMAND bash ${PROJECT_SOURCE_DIR}/cmake/check_layers_selftest.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(layering.detects_planted_faults PROPERTIES LABELS unit TIMEOUT 120)
