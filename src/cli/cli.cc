@@ -2,10 +2,8 @@
 
 #include <algorithm>
 #include <cerrno>
-#include <cstdlib>
-
-#include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -15,6 +13,7 @@
 #include "cli/commands.h"
 #include "common/errors.h"
 #include "report/report.h"
+#include "tune/parallel.h"
 
 namespace quadtune::cli {
 
@@ -25,6 +24,7 @@ int CheckedThreads(long long threads, bool zero_means_all) {
                      std::to_string(kMaxThreads) + "]" + (zero_means_all ? " (0: all cores)" : "") +
                      ", got " + std::to_string(threads));
   }
+  tune::LimitThreads(static_cast<int>(threads));  // every team the command starts
   return static_cast<int>(threads);
 }
 

@@ -26,4 +26,8 @@ void ParallelFor(int n, int threads, const std::function<void(int)>& body) {
   }
 }
 
+void LimitThreads(int threads) {
+  if (threads > 0) omp_set_num_threads(threads);
+}
+
 }  // namespace quadtune::tune

@@ -14,4 +14,9 @@ namespace quadtune::tune {
 
 void ParallelFor(int n, int threads, const std::function<void(int)>& body);
 
+/// Bounds every OpenMP team the process starts from now on (scenario-level parallel loops
+/// included) to `threads`; 0 leaves the default (all cores). The commands call it once with
+/// --threads, so that --threads N bounds every thread they start.
+void LimitThreads(int threads);
+
 }  // namespace quadtune::tune

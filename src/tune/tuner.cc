@@ -352,7 +352,8 @@ TuneSummary Tune(const ObjectiveFn& objective, const SearchSpace& space, const E
   // The initial point, evaluated once (start -1), seeds every start's local stages.
   StartResult initial_result;
   StageResult initial_stage{.algorithm = "initial"};
-  StartContext initial(&shared, -1, true, &initial_result);
+  // One thread asked for: the objective runs its scenarios on it alone (no team to spin).
+  StartContext initial(&shared, -1, threads > 1, &initial_result);
   initial.BeginStage(-1, &initial_stage);
   const Eigen::VectorXd u0 = space.ToUnit(x0);
   initial.Evaluate(u0);
@@ -366,7 +367,7 @@ TuneSummary Tune(const ObjectiveFn& objective, const SearchSpace& space, const E
   for (int i = 0; i < starts; ++i) {
     StartResult& result = summary.starts[static_cast<std::size_t>(i)];
     result.seed = SplitSeed(options.seed, static_cast<std::uint64_t>(i));
-    StartContext ctx(&shared, i, !parallel_starts, &result);
+    StartContext ctx(&shared, i, !parallel_starts && threads > 1, &result);
     result.stages.resize(options.stages.size());
     for (std::size_t s = 0; s < options.stages.size(); ++s) {
       StageResult& r = result.stages[s];
