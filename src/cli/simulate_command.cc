@@ -81,6 +81,19 @@ int RunSimulate(const SimulateArgs& a, Context& ctx) {
           << summary << "wrote " << dir.File("metrics.json") << " and "
           << dir.File("problem.yaml") << "\n";
   WriteReportAfterRun(a.out_dir, a.no_report, ctx);
+  // A scenario that stopped early (lost vehicle, non-finite state, step budget) is a negative
+  // answer: the files say how far it got, and the exit code says that it did not finish.
+  std::vector<std::string> stopped;
+  for (const auto& r : runs) {
+    if (r.metrics.status != "ok") stopped.push_back(r.scenario + " (" + r.metrics.status + ")");
+  }
+  if (!stopped.empty()) {
+    std::string list;
+    for (const auto& s : stopped) list += (list.empty() ? "" : ", ") + s;
+    ctx.err << "quadtune simulate: " << stopped.size() << " scenario(s) stopped early: " << list
+            << " (exit code 1)\n";
+    return kExitNegative;
+  }
   return kExitOk;
 }
 
@@ -92,7 +105,9 @@ void AddSimulateCommand(CLI::App& app, Context& ctx) {
       "simulate",
       "Simulate the closed loop of every scenario of PROBLEM and write DIR/metrics.json,\n"
       "DIR/trace.csv (first scenario; trace_<name>.csv for the others) and DIR/problem.yaml\n"
-      "(the resolved problem). Metrics are defined in README.md, section Metrics.");
+      "(the resolved problem). Metrics are defined in README.md, section Metrics.\n"
+      "Exit code 0: every scenario ran to the end; 1: one stopped early (files still written);\n"
+      "2: bad input.");
   cmd->add_option("PROBLEM", args->problem_file, "Problem file (YAML), e.g. problems/ha_park_2022.yaml")
       ->required()
       ->check(CLI::ExistingFile);

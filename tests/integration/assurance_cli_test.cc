@@ -187,6 +187,24 @@ TEST(CommandLineNumbers, GainsOfAnotherControllerAreAnInputErrorNotACrash) {
   EXPECT_TRUE(d.Entries().empty());
 }
 
+// Issue 16's exit codes: simulate returns 1 when a scenario stopped early (here the tilt limit
+// of 1 degree stops the paper's trajectory at once), and still writes its files.
+TEST(CommandLineNumbers, SimulateExits1WhenAScenarioStopsEarly) {
+  TempDir d;
+  std::string text = ReadText("problems/smoke.yaml");
+  const std::string from = "tilt_limit_deg: 85";
+  ASSERT_NE(text.find(from), std::string::npos);
+  text.replace(text.find(from), from.size(), "tilt_limit_deg: 1");
+  quadtune::testing::WriteText(d / "tilt.yaml", text);
+  const auto r = Quadtune("simulate " + (d / "tilt.yaml").string() + " --no-report --out " + (d / "o").string());
+  EXPECT_EQ(r.exit_code, 1) << r.Describe();
+  EXPECT_NE(r.err.find("stopped early"), std::string::npos) << r.err;
+  const json m = Load(d / "o" / "metrics.json");
+  EXPECT_EQ(m["scenarios"][0]["status"].get<std::string>(), "tilt_limit");
+  // And a run that completes exits 0.
+  EXPECT_EQ(ExitCodeOf("simulate problems/smoke.yaml --no-report --out " + (d / "ok").string()), 0);
+}
+
 TEST(GuaranteeCli, NVerdictAndExitCodeAgreeAndThreadsDoNotMatter) {
   TempDir a, b;
   const int ra = ExitCodeOf(std::string("guarantee ") + kProblem + " --no-report --threads 1 --out " + (a / "o").string());
