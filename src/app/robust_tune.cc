@@ -1,6 +1,7 @@
 #include "app/robust_tune.h"
 
 #include <cmath>
+#include <filesystem>
 
 #include "app/json_util.h"
 
@@ -72,7 +73,11 @@ RobustTuneResult RunRobustTune(const RobustTuneInput& in, const std::atomic<bool
     // A round's fingerprint: the run's and the round's tuning set.
     std::string set_text;
     for (const auto& s : r.scenarios) set_text += s.name + ";";
-    tune::JsonlJournal journal(in.journal_dir + "/" + journal_name, in.resume,
+    // A run killed before this round began has no journal for it yet: the round then starts
+    // afresh (round 0's journal must exist, as for any resumed tune).
+    const std::string journal_path = in.journal_dir + "/" + journal_name;
+    const bool resume_round = in.resume && (round == 0 || std::filesystem::exists(journal_path));
+    tune::JsonlJournal journal(journal_path, resume_round,
                                Fingerprint(in.fingerprint + "|round " + std::to_string(round) +
                                            "|" + set_text));
     tune::TuneSummary summary = tune::Tune(fn, space, x, in.options, &journal, stop, progress);

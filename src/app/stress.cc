@@ -83,8 +83,7 @@ StressResult RunStress(const StressInput& in, tune::EvaluationLog* journal,
   // cost = the member's smallest margin (minimised); no constraints, so every point is
   // "feasible" and the tuner's order is the margin's. The margins per requirement ride in
   // `pareto` (journaled as numbers).
-  const tune::ObjectiveFn fn = [&p, &space, requirements](const Eigen::VectorXd& x,
-                                                          bool parallel_ok) {
+  const tune::ObjectiveFn fn = [&p, requirements](const Eigen::VectorXd& x, bool parallel_ok) {
     const assure::MemberOutcome m = EvaluateMember(p, requirements, x, 0, parallel_ok);
     tune::Evaluation e;
     e.cost = m.margin;

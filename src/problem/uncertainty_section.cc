@@ -39,7 +39,10 @@ struct RangeNode {
 RangeNode ReadRange(YamlReader& r, const YAML::Node& n, const std::string& path,
                     bool vector_allowed) {
   RangeNode out;
-  if (!r.ExpectMap(n, path, {"min", "max", "distribution", "mean", "sd"}, {"min", "max"})) {
+  // A missing min or max is reported by ExpectMap; operator[] of a const node would then give a
+  // zombie node that throws on any use.
+  if (!r.ExpectMap(n, path, {"min", "max", "distribution", "mean", "sd"}, {"min", "max"}) ||
+      !r.Has(n, "min") || !r.Has(n, "max")) {
     return out;
   }
   std::string dist = "uniform";
@@ -249,7 +252,7 @@ void ReadUncertainty(YamlReader& r, const YAML::Node& n, const std::string& path
   if (r.Has(n, "reference")) {
     const std::string p = path + ".reference";
     const YAML::Node re = n["reference"];
-    if (r.ExpectMap(re, p, {"time_scale"}, {"time_scale"})) {
+    if (r.ExpectMap(re, p, {"time_scale"}, {"time_scale"}) && r.Has(re, "time_scale")) {
       AddParameters(r, ReadRange(r, re["time_scale"], p + ".time_scale", false),
                     p + ".time_scale", "reference.time_scale", "1", Target::kReferenceTimeScale,
                     Family::kNone, false, &u->parameters);

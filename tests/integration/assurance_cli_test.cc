@@ -254,4 +254,23 @@ TEST(RobustTuneCli, RoundsChainAndMatchStandaloneStress) {
   EXPECT_EQ(t["robust"]["stopped_clean"].get<bool>(), !s["violated"].get<bool>());
 }
 
+// A robust run resumed after it was stopped before a later round began (its journal missing)
+// redoes that round and ends as the uninterrupted run; resuming a finished run replays it all.
+TEST(RobustTuneCli, ResumeWithoutALaterRoundsJournalEndsAsTheUninterruptedRun) {
+  TempDir d;
+  const std::string args = std::string("tune ") + kProblem + " --quiet --no-report --out " + (d / "t").string();
+  ExitCodeOf(args);
+  const json reference = Untimed(Load(d / "t" / "tune.json"));
+  ASSERT_GE(reference["robust"]["rounds"].size(), 2u) << "the test needs a second round";
+  ASSERT_TRUE(fs::exists(d / "t" / "journal_round1.jsonl"));
+  fs::remove(d / "t" / "journal_round1.jsonl");
+  ExitCodeOf(args + " --resume");
+  json resumed = Untimed(Load(d / "t" / "tune.json"));
+  EXPECT_GT(resumed["replayed_from_journal"].get<int>(), 0);
+  resumed.erase("replayed_from_journal");
+  json expected = reference;
+  expected.erase("replayed_from_journal");
+  EXPECT_EQ(resumed, expected);
+}
+
 }  // namespace
