@@ -1,5 +1,6 @@
 // DobDscController: the disturbance-observer-based dynamic surface controller of [HaPark2022],
-// exactly as written out in shared/design/equations.md (typos of the paper fixed there).
+// equation by equation, with the paper's typos fixed and each fix argued beside the code it
+// changes (README "Notation" lists them).
 //
 // Internal state z (11 numbers): [alphabar_1 (2), alphabar_2 (3), rho_1 (3), rho_2 (3)].
 // The law is a template on the scalar type so that forward-mode differentiation (ceres::Jet) can
