@@ -306,7 +306,7 @@ int RunReproduce(const ReproduceArgs& a, Context& ctx) {
   md_out << "# Section 4 of Ha & Park, reproduced by quadtune " << QUADTUNE_VERSION << "\n\n"
          << "Command: `" << ctx.command_line << "`. DOB-DSC: `" << a.dob_problem
          << "` (the paper's gains). RB-SMC: `" << a.rbsmc_problem
-         << "` (a reconstruction of [36]'s structure, see `shared/design/rbsmc.md`), tuned by "
+         << "` (a reconstruction of [36]'s structure, see `src/control/rb_smc_controller.h`), tuned by "
             "quadtune to at most DOB-DSC's steady RMSE with the gentlest inputs ("
          << tuned.evaluations << " evaluations, seed " << options.seed << ").\n\n"
          << "## The paper's claims\n\n| claim | paper | quadtune | verdict | cause and evidence |\n|---|---|---|---|---|\n";

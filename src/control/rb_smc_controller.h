@@ -1,6 +1,5 @@
 // RbSmcController: the paper's comparison controller, "robust backstepping sliding mode control
-// (RB-SMC) [36]" of Section 4 of [HaPark2022], exactly as written out in
-// shared/design/rbsmc.md.
+// (RB-SMC) [36]" of Section 4 of [HaPark2022], reconstructed as argued below.
 //
 // RECONSTRUCTION. [36] is, with high confidence, F. Chen, R. Jiang, K. Zhang, B. Jiang, G. Tao,
 // "Robust Backstepping Sliding-Mode Control and Observer-Based Fault Estimation for a Quadrotor
