@@ -22,8 +22,9 @@ PACKAGES=(cmake g++ make pkg-config libeigen3-dev libnlopt-cxx-dev libceres-dev 
 # clang, libclang-rt-14-dev (libFuzzer and the clang sanitizer runtimes), libomp-dev (clang's
 # OpenMP) and llvm-14 (llvm-symbolizer, for symbolised fuzzer reports): the fuzz preset only.
 
-# The benchmark's plain reference point (tests/bench/numpy_paper.py) only.
-BENCH_PACKAGES=(python3 python3-numpy python3-scipy)
+# The benchmark's plain reference point (tests/bench/numpy_paper.py) and the tuner's peers
+# (tests/bench/peer_bench.py: CMA-ES and Optuna TPE, run against quadtune, never by it) only.
+BENCH_PACKAGES=(python3 python3-numpy python3-scipy python3-cmaes python3-optuna)
 
 install_missing() {  # $@ = extra packages
   local missing=()

@@ -198,6 +198,7 @@ int RunCli(int argc, const char* const* argv, std::ostream& out, std::ostream& e
   AddTuneCommand(app, ctx);
   AddStressCommand(app, ctx);
   AddGuaranteeCommand(app, ctx);
+  AddEvaluateCommand(app, ctx);
   AddReportCommand(app, ctx);
   AddReproduceCommand(app, ctx);
   // The synopses read the subcommands, hence after them (a subcommand copies its parent's footer

@@ -14,6 +14,7 @@
 #include "app/robust_tune.h"
 #include "app/json_util.h"
 #include "app/run_support.h"
+#include "app/tuning_setup.h"
 #include "cli/commands.h"
 #include "cli/progress.h"
 #include "report/metrics_json.h"
@@ -83,48 +84,18 @@ int RunTune(const TuneArgs& a, Context& ctx) {
   problem::Problem p = LoadProblemWithGains(a.problem_file, a.gains_file);
   if (!p.tuning.present) {
     throw InputError(a.problem_file + ": tuning: missing section; `quadtune tune` needs "
-                     "tuning: {gains, goals, stages} (see problems/ha_park_2022_tune.yaml)");
+                     "tuning: {gains, goals} (see problems/quad_450.yaml)");
   }
   tune::TunerOptions options = p.tuning.tuner;
   options.threads = CheckedThreads(a.threads);
   if (const auto seed = ParseSeed(a.seed)) options.seed = *seed;
   if (a.budget != 0) app::ScaleStagesToBudget(a.budget, "--budget", &options);
-  const tune::SearchSpace space(p.tuning.parameters);
-  // --gains may bring another controller than the one the tuning section names gains of.
-  ThrowIfAny([&] {
-    auto errors = space.Validate(p.controller, "tuning.gains.");
-    for (auto& e : errors) {
-      e.file = p.source_file;
-      e.message += " (the controller is '" + p.controller.type + "'" +
-                   (a.gains_file.empty() ? "" : ", from --gains " + a.gains_file) + ")";
-    }
-    return errors;
-  }());
-  const Eigen::VectorXd x0 = space.Extract(p.controller);
-  for (int i = 0; i < space.size(); ++i) {
-    const auto& q = space.parameters()[static_cast<std::size_t>(i)];
-    if (x0[i] < q.min || x0[i] > q.max) {
-      throw InputError(p.source_file + ": tuning.gains." + q.block + ": the initial value " +
-                       std::to_string(x0[i]) + " of " + q.name + " lies outside [" +
-                       std::to_string(q.min) + ", " + std::to_string(q.max) + "]");
-    }
-  }
-  ThrowIfAny([&] {
-    auto errors = tune::StructuralBoxErrors(p.controller, space, "tuning.gains.");
-    for (auto& e : errors) e.file = p.source_file;
-    return errors;
-  }());
-  cost::ObjectiveProblem objective{p.airframe, p.scenarios, p.simulation, p.metrics,
-                                   p.tuning.objective};
-  // The certificate as a hard goal (tuning.certificate): the problem's certify: options in the
-  // requested mode.
-  std::optional<certify::CertifyOptions> certificate_goal;
-  if (p.tuning.certificate) {
-    certificate_goal = p.certify;
-    certificate_goal->mode = *p.tuning.certificate;
-  }
-  const certify::CertifyOptions* goal = certificate_goal ? &*certificate_goal : nullptr;
-  const tune::ObjectiveFn fn = tune::MakeProblemObjective(objective, p.controller, space, goal);
+  const std::unique_ptr<app::TuningSetup> setup = app::TuningSetup::Make(p, a.gains_file);
+  const tune::SearchSpace& space = setup->space();
+  const Eigen::VectorXd& x0 = setup->x0();
+  cost::ObjectiveProblem& objective = setup->objective();
+  const certify::CertifyOptions* goal = setup->certificate_goal();
+  const tune::ObjectiveFn& fn = setup->fn();
 
   report::OutputDir dir(a.out_dir);
   std::ostringstream fp;
@@ -168,7 +139,7 @@ int RunTune(const TuneArgs& a, Context& ctx) {
   if (best.type == "dob_dsc") {
     certify::VerifyInput in = problem::VerifyInputOf(p, summary.threads);
     in.gains = best.dob_dsc;
-    if (certificate_goal) in.options = *certificate_goal;
+    if (goal != nullptr) in.options = *goal;
     try {
       cert = certify::Verify(in);
     } catch (const InputError& e) {
@@ -197,7 +168,7 @@ int RunTune(const TuneArgs& a, Context& ctx) {
   if (cert) {
     j["certificate"] = {{"verdict", cert->verdict},
                         {"mode", std::string(certify::ToString(cert->mode))},
-                        {"goal", certificate_goal.has_value()},
+                        {"goal", goal != nullptr},
                         {"margin", Num(certify::CertificateMargin(*cert))},
                         {"mu_0", Num(cert->theorem.mu_0)},
                         {"position_bound", Num(cert->theorem.position_bound)},
@@ -367,7 +338,7 @@ int RunTune(const TuneArgs& a, Context& ctx) {
   }
   if (cert) {
     ctx.out << "  certificate (" << certify::ToString(cert->mode) << "): " << cert->verdict
-            << (certificate_goal ? " (a hard goal)" : "") << "; " << cert->explanation << "\n";
+            << (goal != nullptr ? " (a hard goal)" : "") << "; " << cert->explanation << "\n";
   }
   ctx.out << "wrote " << dir.File("tune.json") << ", " << dir.File("gains.yaml")
           << (cert ? ", " + dir.File("certificate.json") : std::string()) << "\n";

@@ -1,5 +1,7 @@
 #include "common/errors.h"
 
+#include <cstdio>
+
 namespace quadtune {
 
 std::string ValidationError::ToString() const {
@@ -36,6 +38,12 @@ InputError::InputError(const std::string& message)
 
 void ThrowIfAny(const std::vector<ValidationError>& errors) {
   if (!errors.empty()) throw InputError(errors);
+}
+
+std::string FormatNumber(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
 }
 
 }  // namespace quadtune

@@ -36,6 +36,10 @@ class InputError : public std::runtime_error {
 /// Throws InputError if `errors` is not empty.
 void ThrowIfAny(const std::vector<ValidationError>& errors);
 
+/// A number for a message: up to 9 significant digits, exponent when needed ("1e-07", "4.34"),
+/// never std::to_string's fixed 6 decimals (which prints -1e-7 as "-0.000000").
+[[nodiscard]] std::string FormatNumber(double v);
+
 }  // namespace quadtune
 
 /// Always-on invariant check for our own bugs (never for user input): prints and aborts.

@@ -17,15 +17,15 @@ void ReadTuning(YamlReader& r, const YAML::Node& n, const std::string& path,
                 const ControllerSpec& controller, TuningSpec* t) {
   if (!r.ExpectMap(n, path,
                    {"gains", "goals", "aggregate", "scenarios", "starts", "seed", "xtol_rel",
-                    "stages", "certificate", "robust"},
-                   {"gains", "goals", "stages"})) {
+                    "stages", "evaluations", "certificate", "robust"},
+                   {"gains", "goals"})) {
     return;
   }
   t->present = true;
   ControllerSpec copy = controller;
   const std::vector<control::GainBlock> blocks = control::GainBlocks(&copy);
   // gains: {NAME: {min, max, scale: linear|log, tie: all|xy|none}}
-  // gains, goals and stages are required: ExpectMap has reported a missing one, and operator[]
+  // gains and goals are required: ExpectMap has reported a missing one, and operator[]
   // of a const node would give a zombie node for it, which throws on any use.
   const YAML::Node gains = r.Has(n, "gains") ? n["gains"] : YAML::Node();
   const std::string gp = path + ".gains";
@@ -172,12 +172,28 @@ void ReadTuning(YamlReader& r, const YAML::Node& n, const std::string& path,
       if (r.ReadInt(stages[i], p, "evaluations", &e)) st.evaluations = static_cast<int>(e);
       t->tuner.stages.push_back(st);
     }
+    if (r.Has(n, "evaluations")) {
+      r.Error(n["evaluations"], path + ".evaluations",
+              "sets the budget of the default search, which a stages list replaces: give each "
+              "stage its evaluations, or drop the stages list");
+    }
   } else if (r.Has(n, "stages")) {
     r.Error(stages, path + ".stages", "expected a list of {algorithm, evaluations}");
+  } else {
+    // No stages: the default search (tune::DefaultStages) with `evaluations` (default 500).
+    long long e = tune::kDefaultEvaluations;
+    if (r.Has(n, "evaluations")) r.ReadInt(n, path, "evaluations", &e);
+    if (e < tune::kMinDefaultEvaluations || e > 1'000'000'000) {
+      r.Error(n["evaluations"], path + ".evaluations",
+              "expected a budget in [" + std::to_string(tune::kMinDefaultEvaluations) +
+                  ", 1000000000] evaluations, got " + std::to_string(e));
+    } else {
+      t->tuner.stages = tune::DefaultStages(static_cast<int>(e));
+    }
   }
   // Without a stages list (reported above) "expected at least one stage" would be a follow-on.
   std::vector<ValidationError> tuner_errors = t->tuner.Validate(path + ".");
-  if (!stages.IsSequence()) {
+  if (!stages.IsSequence() && r.Has(n, "stages")) {
     std::erase_if(tuner_errors,
                   [&](const ValidationError& e) { return e.key_path == path + ".stages"; });
   }

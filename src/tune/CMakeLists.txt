@@ -1,6 +1,6 @@
 find_package(NLopt REQUIRED)
 find_package(Ceres REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
-add_library(quadtune_tune STATIC journal.cc parallel.cc problem_objective.cc search_space.cc tuner.cc)
+add_library(quadtune_tune STATIC cmaes.cc journal.cc parallel.cc problem_objective.cc search_space.cc tuner.cc)
 add_library(quadtune::tune ALIAS quadtune_tune)
 target_link_libraries(quadtune_tune PUBLIC quadtune::cost quadtune::certify PRIVATE NLopt::nlopt Ceres::ceres OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)

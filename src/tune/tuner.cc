@@ -11,10 +11,14 @@
 #include <nlopt.hpp>
 
 #include "common/random.h"
+#include "tune/cmaes.h"
+#include "tune/parallel.h"
 
 namespace quadtune::tune {
 
 namespace {
+
+constexpr const char* kCmaes = "cmaes";  // IPOP-CMA-ES (cmaes.h), not an NLopt algorithm
 
 struct AlgorithmInfo {
   const char* name;
@@ -80,8 +84,10 @@ struct Shared {
 /// One start's sequential state. Every evaluation goes through Evaluate().
 class StartContext {
  public:
-  StartContext(Shared* shared, int start, bool parallel_ok, StartResult* result)
-      : s_(shared), start_(start), parallel_ok_(parallel_ok), result_(result) {}
+  /// `threads` > 1 only when this start owns the threads (one start, or starts run in series):
+  /// then the objective may use them, and a batch runs its points on them.
+  StartContext(Shared* shared, int start, int threads, StartResult* result)
+      : s_(shared), start_(start), parallel_ok_(threads > 1), threads_(threads), result_(result) {}
 
   bool Stopped() const { return s_->stop != nullptr && s_->stop->load(); }
 
@@ -91,7 +97,43 @@ class StartContext {
       if (cu == u) return ce;
     std::optional<Evaluation> replay;
     if (s_->log != nullptr) replay = s_->log->Replay(start_, index_, u);
-    Evaluation e = replay ? std::move(*replay) : s_->objective(s_->space.ToPhysical(u), parallel_ok_);
+    const bool replayed = replay.has_value();
+    Evaluation e = replayed ? std::move(*replay) : s_->objective(s_->space.ToPhysical(u), parallel_ok_);
+    return Commit(u, std::move(e), replayed);
+  }
+
+  /// Evaluates the points of one batch as if one by one (journal indices in order), the
+  /// points not in the journal on this start's threads; results in the order given.
+  std::vector<Evaluation> EvaluateBatch(const std::vector<Eigen::VectorXd>& us) {
+    const int m = static_cast<int>(us.size());
+    std::vector<std::optional<Evaluation>> got(us.size());
+    if (s_->log != nullptr) {
+      for (int k = 0; k < m; ++k) got[static_cast<std::size_t>(k)] = s_->log->Replay(start_, index_ + k, us[static_cast<std::size_t>(k)]);
+    }
+    std::vector<int> todo;
+    for (int k = 0; k < m; ++k)
+      if (!got[static_cast<std::size_t>(k)]) todo.push_back(k);
+    std::vector<Evaluation> fresh(todo.size());
+    const int t = std::min<int>(threads_, static_cast<int>(todo.size()));
+    // With several points in flight each objective runs its scenarios serially.
+    ParallelFor(static_cast<int>(todo.size()), t, [&](int j) {
+      const auto k = static_cast<std::size_t>(todo[static_cast<std::size_t>(j)]);
+      fresh[static_cast<std::size_t>(j)] = s_->objective(s_->space.ToPhysical(us[k]), parallel_ok_ && t <= 1);
+    });
+    std::vector<Evaluation> out;
+    out.reserve(us.size());
+    std::size_t next = 0;
+    for (int k = 0; k < m; ++k) {
+      const bool replayed = got[static_cast<std::size_t>(k)].has_value();
+      Evaluation e = replayed ? std::move(*got[static_cast<std::size_t>(k)]) : std::move(fresh[next++]);
+      out.push_back(Commit(us[static_cast<std::size_t>(k)], std::move(e), replayed));
+    }
+    return out;
+  }
+
+  /// Bookkeeping of one evaluation, in journal order: record, best, history, progress.
+  const Evaluation& Commit(const Eigen::VectorXd& u, Evaluation e, bool replayed) {
+    const bool replay = replayed;
     // Residuals are kept (in the journal too) only where the Ceres stage needs them.
     EvaluationRecord rec{start_, index_, stage_, u, e};
     if (!keep_residuals_) rec.evaluation.residuals.clear();
@@ -119,6 +161,15 @@ class StartContext {
     return cache_.front().second;
   }
 
+  /// Takes `e` at `u` as this start's best so far without evaluating or recording it.
+  void Adopt(const Eigen::VectorXd& u, const Evaluation& e) {
+    if (first_ || Better(e, best_)) {
+      best_ = e;
+      best_u_ = u;
+      first_ = false;
+    }
+  }
+
   void BeginStage(int stage, StageResult* r) {
     stage_ = stage;
     stage_result_ = r;
@@ -126,6 +177,7 @@ class StartContext {
     cache_.clear();
   }
   int start() const { return start_; }
+  int stage_evaluations() const { return stage_result_->evaluations; }
   const Evaluation& best() const { return best_; }
   const Eigen::VectorXd& best_u() const { return best_u_; }
   bool has_best() const { return !first_; }
@@ -136,6 +188,7 @@ class StartContext {
   Shared* s_;
   int start_;
   bool parallel_ok_;
+  int threads_;
   StartResult* result_;
   StageResult* stage_result_ = nullptr;
   int index_ = 0;
@@ -198,20 +251,62 @@ void RunNloptStage(StartContext* ctx, const AlgorithmInfo& alg, int budget, doub
     outer.add_inequality_mconstraint(NloptConstraints, &data,
                                      std::vector<double>(static_cast<std::size_t>(n_constraints), 0.0));
   }
-  std::vector<double> x(n, 0.5);
-  if (ctx->has_best()) {
-    for (unsigned i = 0; i < n; ++i) x[i] = ctx->best_u()[i];
+  // A local solver that converges before its budget is spent restarts from the best point so
+  // far with a smaller initial step (0.2, 0.1, ... in u, back to 0.2 below 10 xtol): the whole
+  // budget is used, and each restart probes a different scale around the incumbent. The first
+  // run is unchanged (NLopt's own initial step), so a run that used its budget is as before.
+  const int used_before = ctx->stage_evaluations();
+  int restarts = 0;
+  double step = 0.2;
+  for (;;) {
+    std::vector<double> x(n, 0.5);
+    if (ctx->has_best()) {
+      for (unsigned i = 0; i < n; ++i) x[i] = ctx->best_u()[i];
+    }
+    const int left = budget - (ctx->stage_evaluations() - used_before);
+    outer.set_maxeval(std::max(1, left));
+    if (restarts > 0) {
+      // Keep the first step inside the box: NLopt refuses a start whose step leaves it.
+      std::vector<double> dx(n);
+      for (unsigned i = 0; i < n; ++i) dx[i] = std::max(1e-12, std::min(step, std::max(x[i], 1.0 - x[i])));
+      (wrap ? inner : outer).set_initial_step(dx);
+      if (wrap) outer.set_local_optimizer(inner);
+    }
+    double f = 0.0;
+    try {
+      r->termination = ResultName(outer.optimize(x, f));
+    } catch (const nlopt::forced_stop&) {
+      r->termination = "FORCED_STOP";
+    } catch (const nlopt::roundoff_limited&) {
+      r->termination = "ROUNDOFF_LIMITED";
+    } catch (const std::exception& e) {
+      r->termination = std::string("FAILURE: ") + e.what();
+    }
+    const int remaining = budget - (ctx->stage_evaluations() - used_before);
+    const bool spent_nothing = remaining == left;  // all answered from the cache: no progress
+    const bool converged = r->termination == "XTOL_REACHED" || r->termination == "FTOL_REACHED" ||
+                           r->termination == "SUCCESS" || r->termination == "ROUNDOFF_LIMITED";
+    if (alg.global || !converged || spent_nothing || ctx->Stopped() || remaining < static_cast<int>(n) + 2) break;
+    ++restarts;
+    step = step * 0.5 < 10.0 * xtol ? 0.2 : step * 0.5;
+    if (restarts == 1) step = 0.2;
   }
-  double f = 0.0;
-  try {
-    r->termination = ResultName(outer.optimize(x, f));
-  } catch (const nlopt::forced_stop&) {
-    r->termination = "FORCED_STOP";
-  } catch (const nlopt::roundoff_limited&) {
-    r->termination = "ROUNDOFF_LIMITED";
-  } catch (const std::exception& e) {
-    r->termination = std::string("FAILURE: ") + e.what();
-  }
+  if (restarts > 0) r->termination += " after " + std::to_string(restarts) + " restarts";
+}
+
+/// IPOP-CMA-ES from the best point so far; one generation is one batch (parallel when this
+/// start owns the threads).
+void RunCmaesStage(StartContext* ctx, int budget, double xtol, std::uint64_t seed, StageResult* r) {
+  const int n = ctx->space().size();
+  const Eigen::VectorXd u0 = ctx->has_best() ? ctx->best_u() : Eigen::VectorXd::Constant(n, 0.5);
+  CmaesOptions options;
+  options.seed = seed;
+  options.tol_x = std::min(1e-3, xtol);
+  const CmaesResult res = RunCmaes(
+      u0, budget, options, [&](const std::vector<Eigen::VectorXd>& us) { return ctx->EvaluateBatch(us); },
+      [&] { return ctx->Stopped(); });
+  r->termination = res.termination;
+  if (res.restarts > 0) r->termination += " after " + std::to_string(res.restarts) + " restarts";
 }
 
 /// Ceres residual: one objective evaluation per call; false when the run failed or the
@@ -303,8 +398,16 @@ bool Better(const Evaluation& a, const Evaluation& b) {
   return a.cost < b.cost;
 }
 
+std::vector<StageOptions> DefaultStages(int evaluations) {
+  QUADTUNE_DEMAND(evaluations >= kMinDefaultEvaluations);
+  // The initial point is the first of the evaluations; the stages share the rest.
+  const int local = evaluations / 5;
+  return {{kCmaes, evaluations - 1 - local}, {"LN_COBYLA", local}};
+}
+
 std::vector<std::string> SupportedAlgorithms() {
   std::vector<std::string> names;
+  names.emplace_back(kCmaes);
   for (const auto& a : Algorithms()) names.emplace_back(a.name);
   names.emplace_back("ceres");
   return names;
@@ -315,7 +418,8 @@ std::vector<ValidationError> TunerOptions::Validate(const std::string& prefix) c
   if (stages.empty()) errors.push_back({.key_path = prefix + "stages", .message = "expected at least one stage"});
   for (std::size_t i = 0; i < stages.size(); ++i) {
     const std::string p = prefix + "stages[" + std::to_string(i) + "]";
-    if (stages[i].algorithm != "ceres" && FindAlgorithm(stages[i].algorithm) == nullptr) {
+    if (stages[i].algorithm != "ceres" && stages[i].algorithm != kCmaes &&
+        FindAlgorithm(stages[i].algorithm) == nullptr) {
       std::string valid;
       for (const auto& n : SupportedAlgorithms()) valid += (valid.empty() ? "" : ", ") + n;
       errors.push_back({.key_path = p + ".algorithm",
@@ -353,7 +457,7 @@ TuneSummary Tune(const ObjectiveFn& objective, const SearchSpace& space, const E
   StartResult initial_result;
   StageResult initial_stage{.algorithm = "initial"};
   // One thread asked for: the objective runs its scenarios on it alone (no team to spin).
-  StartContext initial(&shared, -1, threads > 1, &initial_result);
+  StartContext initial(&shared, -1, threads, &initial_result);
   initial.BeginStage(-1, &initial_stage);
   const Eigen::VectorXd u0 = space.ToUnit(x0);
   initial.Evaluate(u0);
@@ -367,22 +471,23 @@ TuneSummary Tune(const ObjectiveFn& objective, const SearchSpace& space, const E
   for (int i = 0; i < starts; ++i) {
     StartResult& result = summary.starts[static_cast<std::size_t>(i)];
     result.seed = SplitSeed(options.seed, static_cast<std::uint64_t>(i));
-    StartContext ctx(&shared, i, !parallel_starts && threads > 1, &result);
+    StartContext ctx(&shared, i, parallel_starts ? 1 : threads, &result);
     result.stages.resize(options.stages.size());
     for (std::size_t s = 0; s < options.stages.size(); ++s) {
       StageResult& r = result.stages[s];
       r.algorithm = options.stages[s].algorithm;
       ctx.BeginStage(static_cast<int>(s), &r);
-      if (s == 0 || !ctx.has_best()) {
-        // Local stages start from the initial point until the start has a best of its own.
-        if (!ctx.has_best()) ctx.Evaluate(u0);
-      }
+      // Every start begins at the initial point, evaluated once before the starts (the
+      // objective is deterministic, so it is not simulated again per start).
+      if (!ctx.has_best()) ctx.Adopt(u0, initial_eval);
       if (ctx.Stopped()) {
         r.termination = "FORCED_STOP";
         continue;
       }
       if (r.algorithm == "ceres") {
         RunCeresStage(&ctx, per_start[s], &r);
+      } else if (r.algorithm == kCmaes) {
+        RunCmaesStage(&ctx, per_start[s], options.xtol_rel, SplitSeed(result.seed, s), &r);
       } else {
         RunNloptStage(&ctx, *FindAlgorithm(r.algorithm), per_start[s], options.xtol_rel,
                       SplitSeed(result.seed, s), n_constraints, &r);

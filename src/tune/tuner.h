@@ -35,7 +35,7 @@ struct Evaluation {
 using ObjectiveFn = std::function<Evaluation(const Eigen::VectorXd& x, bool parallel_ok)>;
 
 struct StageOptions {
-  std::string algorithm;  ///< NLopt name without prefix "NLOPT_" (e.g. GN_DIRECT_L), or "ceres".
+  std::string algorithm;  ///< "cmaes", an NLopt name without "NLOPT_" (e.g. GN_DIRECT_L), or "ceres".
   int evaluations = 100;  ///< Budget of the stage over all starts, > 0.
   bool operator==(const StageOptions&) const = default;
 };
@@ -51,7 +51,18 @@ struct TunerOptions {
   [[nodiscard]] std::vector<ValidationError> Validate(const std::string& prefix) const;
 };
 
-/// Every NLopt algorithm name quadtune accepts, and whether it is global.
+/// Budget of the default search when a problem gives neither stages nor evaluations, and the
+/// smallest it accepts (the global stage needs a few generations).
+inline constexpr int kDefaultEvaluations = 500;
+inline constexpr int kMinDefaultEvaluations = 50;
+
+/// The default search for `evaluations` in total: IPOP-CMA-ES ("cmaes", ranked by the
+/// feasibility rules, so the hard goals act in the global stage) for 80%, then COBYLA
+/// (constraint-aware, restarted until its budget is spent) from the best point for the rest.
+/// Ceres is not in it: its least-squares objective is not the problem's cost in general.
+[[nodiscard]] std::vector<StageOptions> DefaultStages(int evaluations);
+
+/// Every algorithm name quadtune accepts: "cmaes", the NLopt algorithms, "ceres".
 [[nodiscard]] std::vector<std::string> SupportedAlgorithms();
 
 struct StageResult {
