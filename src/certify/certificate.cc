@@ -628,7 +628,17 @@ double CertificateMargin(const Certificate& c) {
   const control::DobDscGains& k = c.gains;
   constexpr double kZetaScale = 9.80665;  // m/s^2: standard gravity, a fixed unit of zeta.
   double margin = kInf;
+  // A failing condition with a margin that is not finite (mu0_below_mu2 once c0 <= 0 makes
+  // mu_0 infinite, say) counts, at the floor, only when no failing condition has a finite
+  // margin. Otherwise it is a consequence of the finite failure, and the finite margin is the
+  // distance the gains have to move: the value stays graded for a search instead of sitting
+  // at -kMarginFloor wherever one condition fails.
+  bool finite_failure = false;
   for (const Condition& cond : c.theorem.conditions) {
+    finite_failure = finite_failure || (!cond.holds && std::isfinite(cond.margin));
+  }
+  for (const Condition& cond : c.theorem.conditions) {
+    if (finite_failure && !cond.holds && !std::isfinite(cond.margin)) continue;
     // V_T(0) <= mu_2 counts only when it fails: the mu_2 search takes mu_2 >= V_T(0) whenever
     // it can, so this margin is 0 at most certified points and says nothing about the gains.
     if (cond.name == "VT0_within_mu2" && cond.holds) continue;

@@ -188,7 +188,7 @@ void ReadTuning(YamlReader& r, const YAML::Node& n, const std::string& path,
               "expected a budget in [" + std::to_string(tune::kMinDefaultEvaluations) +
                   ", 1000000000] evaluations, got " + std::to_string(e));
     } else {
-      t->tuner.stages = tune::DefaultStages(static_cast<int>(e));
+      t->tuner.stages = tune::DefaultStages(static_cast<int>(e), std::max<int>(1, static_cast<int>(t->parameters.size())));
     }
   }
   // Without a stages list (reported above) "expected at least one stage" would be a follow-on.

@@ -62,6 +62,7 @@ JsonlJournal::JsonlJournal(std::string path, bool resume, const std::string& fin
       e.feasible = j.at("feasible").get<bool>();
       e.residuals = ReadVec(j.at("residuals"));
       e.pareto = ReadVec(j.at("pareto"));
+      if (j.contains("terms")) e.terms = ReadVec(j.at("terms"));
       e.detail = j.at("detail").dump();
       records_[{r.start, r.index}] = std::move(r);
     }
@@ -107,6 +108,7 @@ void JsonlJournal::Record(const EvaluationRecord& r) {
   j["feasible"] = r.evaluation.feasible;
   j["residuals"] = Vec(r.evaluation.residuals);
   j["pareto"] = Vec(r.evaluation.pareto);
+  if (!r.evaluation.terms.empty()) j["terms"] = Vec(r.evaluation.terms);
   j["detail"] = r.evaluation.detail.empty() ? json::object() : json::parse(r.evaluation.detail);
   const std::string line = j.dump() + "\n";
   std::lock_guard<std::mutex> lock(mutex_);

@@ -100,6 +100,12 @@ Evaluation EvaluateGains(const cost::ObjectiveProblem& p, const control::Control
   e.constraints = r.constraints;
   e.feasible = r.feasible;
   e.residuals = r.residuals;
+  if (p.objective.aggregate == cost::Aggregate::kMax) {
+    // The cost is max(0, w_i n_i) over the soft goals (cost/objective.cc): the terms.
+    for (std::size_t i = 0; i < r.goals.size(); ++i) {
+      if (!r.goals[i].hard) e.terms.push_back(p.objective.goals[i].weight * r.goals[i].normalized);
+    }
+  }
   // Pareto objectives: worst steady RMSE, worst peak |tau| over axes, worst peak thrust.
   double rmse = 0.0, tau = 0.0, thrust = 0.0;
   for (const auto& s : r.scenarios) {

@@ -18,7 +18,8 @@ namespace quadtune::tune {
 
 namespace {
 
-constexpr const char* kCmaes = "cmaes";  // IPOP-CMA-ES (cmaes.h), not an NLopt algorithm
+constexpr const char* kCmaes = "cmaes";      // IPOP-CMA-ES (cmaes.h), not an NLopt algorithm
+constexpr const char* kMinimax = "minimax";  // COBYLA on the epigraph of a max of terms
 
 struct AlgorithmInfo {
   const char* name;
@@ -170,6 +171,16 @@ class StartContext {
     }
   }
 
+  /// Puts the best point so far into the cache, so that a solver starting there does not
+  /// simulate it again.
+  void PrimeWithBest() {
+    if (first_) return;
+    for (const auto& [cu, ce] : cache_)
+      if (cu == best_u_) return;
+    cache_.insert(cache_.begin(), {best_u_, best_});
+    if (cache_.size() > 4) cache_.pop_back();
+  }
+
   void BeginStage(int stage, StageResult* r) {
     stage_ = stage;
     stage_result_ = r;
@@ -221,6 +232,10 @@ void NloptConstraints(unsigned m, double* result, unsigned n, const double* x, d
   for (unsigned i = 0; i < m; ++i) result[i] = i < e.constraints.size() ? e.constraints[i] : 0.0;
 }
 
+template <class Once>
+void RunWithRestarts(StartContext* ctx, int budget, double xtol, bool restart, const Once& once,
+                     StageResult* r);
+
 void RunNloptStage(StartContext* ctx, const AlgorithmInfo& alg, int budget, double xtol,
                    std::uint64_t seed, int n_constraints, StageResult* r) {
   const unsigned n = static_cast<unsigned>(ctx->space().size());
@@ -251,30 +266,48 @@ void RunNloptStage(StartContext* ctx, const AlgorithmInfo& alg, int budget, doub
     outer.add_inequality_mconstraint(NloptConstraints, &data,
                                      std::vector<double>(static_cast<std::size_t>(n_constraints), 0.0));
   }
-  // A local solver that converges before its budget is spent restarts from the best point so
-  // far with a smaller initial step (0.2, 0.1, ... in u, back to 0.2 below 10 xtol): the whole
-  // budget is used, and each restart probes a different scale around the incumbent. The first
-  // run is unchanged (NLopt's own initial step), so a run that used its budget is as before.
+  const auto once = [&](std::vector<double> x, const std::vector<double>* dx, int maxeval) {
+    outer.set_maxeval(maxeval);
+    if (dx != nullptr) {
+      (wrap ? inner : outer).set_initial_step(*dx);
+      if (wrap) outer.set_local_optimizer(inner);
+    }
+    double f = 0.0;
+    return ResultName(outer.optimize(x, f));
+  };
+  RunWithRestarts(ctx, budget, xtol, !alg.global, once, r);
+}
+
+/// Runs a local solver `once(x0, initial step or null, maxeval)` from the best point so far.
+/// One that converges before its budget is spent restarts from the best point so far with a
+/// smaller initial step (0.2, 0.1, ... in u, back to 0.2 below 10 xtol): the whole budget is
+/// used, and each restart probes a different scale around the incumbent. The first run keeps
+/// NLopt's own initial step. `restart` false (global algorithms): one run.
+template <class Once>
+void RunWithRestarts(StartContext* ctx, int budget, double xtol, bool restart, const Once& once,
+                     StageResult* r) {
+  const int n = ctx->space().size();
   const int used_before = ctx->stage_evaluations();
   int restarts = 0;
   double step = 0.2;
   for (;;) {
-    std::vector<double> x(n, 0.5);
+    std::vector<double> x(static_cast<std::size_t>(n), 0.5);
     if (ctx->has_best()) {
-      for (unsigned i = 0; i < n; ++i) x[i] = ctx->best_u()[i];
+      for (int i = 0; i < n; ++i) x[static_cast<std::size_t>(i)] = ctx->best_u()[i];
     }
     const int left = budget - (ctx->stage_evaluations() - used_before);
-    outer.set_maxeval(std::max(1, left));
+    ctx->PrimeWithBest();  // the solver's first point is the best so far: not simulated again
+    std::vector<double> dx;
     if (restarts > 0) {
       // Keep the first step inside the box: NLopt refuses a start whose step leaves it.
-      std::vector<double> dx(n);
-      for (unsigned i = 0; i < n; ++i) dx[i] = std::max(1e-12, std::min(step, std::max(x[i], 1.0 - x[i])));
-      (wrap ? inner : outer).set_initial_step(dx);
-      if (wrap) outer.set_local_optimizer(inner);
+      for (int i = 0; i < n; ++i) {
+        const double xi = x[static_cast<std::size_t>(i)];
+        dx.push_back(std::max(1e-12, std::min(step, std::max(xi, 1.0 - xi))));
+      }
     }
-    double f = 0.0;
     try {
-      r->termination = ResultName(outer.optimize(x, f));
+      // NLopt counts the primed first point against maxeval; it costs no simulation.
+      r->termination = once(x, restarts > 0 ? &dx : nullptr, std::max(1, left) + (ctx->has_best() ? 1 : 0));
     } catch (const nlopt::forced_stop&) {
       r->termination = "FORCED_STOP";
     } catch (const nlopt::roundoff_limited&) {
@@ -284,14 +317,95 @@ void RunNloptStage(StartContext* ctx, const AlgorithmInfo& alg, int budget, doub
     }
     const int remaining = budget - (ctx->stage_evaluations() - used_before);
     const bool spent_nothing = remaining == left;  // all answered from the cache: no progress
+    // MAXEVAL with evaluations left: NLopt counted points the cache answered (a solver that
+    // revisits a point); the rest of the budget is still to be spent.
     const bool converged = r->termination == "XTOL_REACHED" || r->termination == "FTOL_REACHED" ||
-                           r->termination == "SUCCESS" || r->termination == "ROUNDOFF_LIMITED";
-    if (alg.global || !converged || spent_nothing || ctx->Stopped() || remaining < static_cast<int>(n) + 2) break;
+                           r->termination == "SUCCESS" || r->termination == "ROUNDOFF_LIMITED" ||
+                           r->termination == "MAXEVAL_REACHED";
+    if (!restart || !converged || spent_nothing || ctx->Stopped() || remaining < 1) break;
     ++restarts;
-    step = step * 0.5 < 10.0 * xtol ? 0.2 : step * 0.5;
-    if (restarts == 1) step = 0.2;
+    step = restarts == 1 ? 0.2 : (step * 0.5 < 10.0 * xtol ? 0.2 : step * 0.5);
   }
   if (restarts > 0) r->termination += " after " + std::to_string(restarts) + " restarts";
+}
+
+struct EpigraphData {
+  StartContext* ctx;
+  nlopt::opt* opt;
+  int n_terms;
+};
+
+/// The epigraph objective: t, the last variable. No evaluation is needed for it.
+double EpigraphObjective(const std::vector<double>& z, std::vector<double>& /*grad*/, void* data) {
+  auto* d = static_cast<EpigraphData*>(data);
+  if (d->ctx->Stopped()) d->opt->force_stop();
+  return z.back();
+}
+
+/// term_i(u) - t <= 0, then the hard constraints g_j(u) <= 0.
+void EpigraphConstraints(unsigned m, double* result, unsigned nz, const double* z, double* /*grad*/,
+                         void* data) {
+  auto* d = static_cast<EpigraphData*>(data);
+  const Eigen::VectorXd u = Eigen::Map<const Eigen::VectorXd>(z, static_cast<int>(nz) - 1);
+  const Evaluation& e = d->ctx->Evaluate(u);
+  const double t = z[nz - 1];
+  for (unsigned i = 0; i < m; ++i) {
+    const int k = static_cast<int>(i);
+    double v = 0.0;
+    if (k < d->n_terms) {
+      v = (k < static_cast<int>(e.terms.size()) ? e.terms[static_cast<std::size_t>(k)] : e.cost) - t;
+    } else {
+      const auto j = static_cast<std::size_t>(k - d->n_terms);
+      v = j < e.constraints.size() ? e.constraints[j] : 0.0;
+    }
+    result[i] = std::isfinite(v) ? v : 1e30;
+  }
+}
+
+/// The minimax stage: when the cost is a max of smooth terms (Evaluation::terms), COBYLA on
+/// the epigraph form  min_{u,t} t  s.t.  term_i(u) <= t,  g_j(u) <= 0,  u in [0, 1]^n.  Each
+/// term is smooth where the max is not, so COBYLA's linear models of the terms are accurate
+/// across the kinks where the goals trade off, which is where a minimax optimum lies. With
+/// no terms (aggregate: sum) it is COBYLA on the cost itself. Restarted like the other local
+/// stages.
+void RunMinimaxStage(StartContext* ctx, int budget, double xtol, int n_constraints, StageResult* r) {
+  const int n = ctx->space().size();
+  const int n_terms = ctx->has_best() ? static_cast<int>(ctx->best().terms.size()) : 0;
+  if (n_terms == 0) {
+    RunNloptStage(ctx, *FindAlgorithm("LN_COBYLA"), budget, xtol, 0, n_constraints, r);
+    return;
+  }
+  const unsigned nz = static_cast<unsigned>(n + 1);
+  nlopt::opt opt(nlopt::LN_COBYLA, nz);
+  EpigraphData data{ctx, &opt, n_terms};
+  std::vector<double> lo(nz, 0.0), hi(nz, 1.0);
+  lo[nz - 1] = -1e30;  // t is free; the constraints bound it below by the terms
+  hi[nz - 1] = 1e30;
+  opt.set_lower_bounds(lo);
+  opt.set_upper_bounds(hi);
+  opt.set_xtol_rel(xtol);
+  opt.set_min_objective(EpigraphObjective, &data);
+  opt.add_inequality_mconstraint(EpigraphConstraints, &data,
+                                 std::vector<double>(static_cast<std::size_t>(n_terms + n_constraints), 0.0));
+  const auto once = [&](std::vector<double> x, const std::vector<double>* dx, int maxeval) {
+    // t starts at the cost of the start point (the epigraph's boundary) and steps by a tenth
+    // of it: the terms are O(1) (goals normalised by their targets).
+    const double t0 = std::isfinite(ctx->best().cost) ? ctx->best().cost : 1.0;
+    x.push_back(t0);
+    std::vector<double> step = dx != nullptr ? *dx : std::vector<double>(static_cast<std::size_t>(n), 0.0);
+    if (dx == nullptr) {
+      for (int i = 0; i < n; ++i) {
+        const double xi = x[static_cast<std::size_t>(i)];
+        step[static_cast<std::size_t>(i)] = std::max(1e-12, std::min(0.1, std::max(xi, 1.0 - xi)));
+      }
+    }
+    step.push_back(std::max(1e-3, 0.1 * std::abs(t0)));
+    opt.set_initial_step(step);
+    opt.set_maxeval(maxeval);
+    double f = 0.0;
+    return ResultName(opt.optimize(x, f));
+  };
+  RunWithRestarts(ctx, budget, xtol, true, once, r);
 }
 
 /// IPOP-CMA-ES from the best point so far; one generation is one batch (parallel when this
@@ -398,16 +512,20 @@ bool Better(const Evaluation& a, const Evaluation& b) {
   return a.cost < b.cost;
 }
 
-std::vector<StageOptions> DefaultStages(int evaluations) {
-  QUADTUNE_DEMAND(evaluations >= kMinDefaultEvaluations);
-  // The initial point is the first of the evaluations; the stages share the rest.
-  const int local = evaluations / 5;
-  return {{kCmaes, evaluations - 1 - local}, {"LN_COBYLA", local}};
+std::vector<StageOptions> DefaultStages(int evaluations, int parameters) {
+  QUADTUNE_DEMAND(evaluations >= kMinDefaultEvaluations && parameters > 0);
+  // The initial point is the first of the evaluations; the stages share the rest. The local
+  // stage gets about five simplex builds, 5 (n + 1), but never more than a fifth: measured on
+  // quad_450 (5 seeds, reports/bench/peers.md), a local share of 20% helps at 200 evaluations
+  // and costs at 500, where CMA-ES alone did better with the same evaluations.
+  const int local = std::min(evaluations / 5, 5 * (parameters + 1));
+  return {{kCmaes, evaluations - 1 - local}, {kMinimax, local}};
 }
 
 std::vector<std::string> SupportedAlgorithms() {
   std::vector<std::string> names;
   names.emplace_back(kCmaes);
+  names.emplace_back(kMinimax);
   for (const auto& a : Algorithms()) names.emplace_back(a.name);
   names.emplace_back("ceres");
   return names;
@@ -418,7 +536,7 @@ std::vector<ValidationError> TunerOptions::Validate(const std::string& prefix) c
   if (stages.empty()) errors.push_back({.key_path = prefix + "stages", .message = "expected at least one stage"});
   for (std::size_t i = 0; i < stages.size(); ++i) {
     const std::string p = prefix + "stages[" + std::to_string(i) + "]";
-    if (stages[i].algorithm != "ceres" && stages[i].algorithm != kCmaes &&
+    if (stages[i].algorithm != "ceres" && stages[i].algorithm != kCmaes && stages[i].algorithm != kMinimax &&
         FindAlgorithm(stages[i].algorithm) == nullptr) {
       std::string valid;
       for (const auto& n : SupportedAlgorithms()) valid += (valid.empty() ? "" : ", ") + n;
@@ -486,6 +604,8 @@ TuneSummary Tune(const ObjectiveFn& objective, const SearchSpace& space, const E
       }
       if (r.algorithm == "ceres") {
         RunCeresStage(&ctx, per_start[s], &r);
+      } else if (r.algorithm == kMinimax) {
+        RunMinimaxStage(&ctx, per_start[s], options.xtol_rel, n_constraints, &r);
       } else if (r.algorithm == kCmaes) {
         RunCmaesStage(&ctx, per_start[s], options.xtol_rel, SplitSeed(result.seed, s), &r);
       } else {

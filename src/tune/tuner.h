@@ -27,6 +27,9 @@ struct Evaluation {
   bool feasible = false;            ///< Runs completed and every constraint holds.
   std::vector<double> residuals;    ///< For the Ceres stage (sum of squares = cost's core).
   std::vector<double> pareto;       ///< Objectives of the Pareto set (e.g. RMSE, input peak).
+  /// When the cost is the largest of several smooth terms (aggregate: max), the terms; the
+  /// minimax stage solves the epigraph form min t s.t. terms <= t. Empty otherwise.
+  std::vector<double> terms;
   std::string detail;               ///< Opaque JSON object for the journal (goal values).
 };
 
@@ -57,10 +60,13 @@ inline constexpr int kDefaultEvaluations = 500;
 inline constexpr int kMinDefaultEvaluations = 50;
 
 /// The default search for `evaluations` in total: IPOP-CMA-ES ("cmaes", ranked by the
-/// feasibility rules, so the hard goals act in the global stage) for 80%, then COBYLA
-/// (constraint-aware, restarted until its budget is spent) from the best point for the rest.
+/// feasibility rules, so the hard goals act in the global stage), then, for min(20%, 5 (n + 1))
+/// evaluations with n `parameters`, COBYLA
+/// on the epigraph of the max-aggregated cost ("minimax": min t s.t. terms <= t, hard goals;
+/// COBYLA on the cost when it is a sum), restarted until its budget is spent, from the best
+/// point for the rest.
 /// Ceres is not in it: its least-squares objective is not the problem's cost in general.
-[[nodiscard]] std::vector<StageOptions> DefaultStages(int evaluations);
+[[nodiscard]] std::vector<StageOptions> DefaultStages(int evaluations, int parameters);
 
 /// Every algorithm name quadtune accepts: "cmaes", the NLopt algorithms, "ceres".
 [[nodiscard]] std::vector<std::string> SupportedAlgorithms();

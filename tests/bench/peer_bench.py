@@ -34,6 +34,8 @@ import sys
 import tempfile
 import time
 
+import re
+
 import numpy as np
 
 PENALTY = 1e3
@@ -144,6 +146,20 @@ def run_quadtune(quadtune, problem, budget, seed):
             "best_cost": best, "cpu_objective_s": c1 - c0, "cpu_optimizer_s": 0.0, "wall_s": t1 - t0}
 
 
+def without_stages(problem, tmpdir):
+    """A copy of `problem` whose tuning section has no stages list, so that `tune` runs its
+    default search. The files of problems/ write the list as `  stages:` followed by
+    `    - {...}` lines; anything else is refused rather than guessed."""
+    text = open(problem).read()
+    new, count = re.subn(r"(?m)^  stages:[^\n]*\n(?:    - [^\n]*\n)+", "", text)
+    if count > 1:
+        sys.exit(f"{problem}: more than one stages list")
+    path = os.path.join(tmpdir, os.path.basename(problem))
+    with open(path, "w") as f:
+        f.write(new)
+    return path
+
+
 def fmt(v):
     return "inf" if not math.isfinite(v) else f"{v:.4f}"
 
@@ -158,7 +174,8 @@ def main():
     ap.add_argument("--out", required=True, help="path prefix: writes PREFIX.json and PREFIX.md")
     a = ap.parse_args()
     runs = []
-    for problem in a.problem:
+    tmpdir = tempfile.mkdtemp(prefix="quadtune_peers_")
+    for problem in [without_stages(p, tmpdir) for p in a.problem]:
         for seed in a.seeds:
             for m in a.methods:
                 if m == "quadtune":

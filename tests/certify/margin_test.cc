@@ -89,6 +89,20 @@ INSTANTIATE_TEST_SUITE_P(
               [](auto*, auto* c, auto*) { c->beta_2 = std::numeric_limits<double>::infinity(); }}),
     [](const auto& param_info) { return std::string(param_info.param.name); });
 
+// A failing structural condition makes c0 <= 0, so mu_0 is infinite and mu0_below_mu2 fails
+// with margin -inf. The margin is the structural condition's (graded, continuous in the gain),
+// not the floor: K1* = 0.4 - 0.5 = -0.1 of scale 0.5 is -0.2, and 0.45 gives -0.1.
+TEST(CertificateMargin, IsGradedWhenAFiniteFailureCausesAnInfiniteOne) {
+  for (const auto& [k1, expected] : {std::pair{0.4, -0.2}, std::pair{0.45, -0.1}}) {
+    control::DobDscGains g = SmallGains();
+    g.K1[1] = k1;
+    const Certificate cert = Make(Mode::kPaper, g, SmallConstants(), 1.0);
+    ASSERT_EQ(cert.verdict, "not_certified");
+    ASSERT_FALSE(std::isfinite(cert.theorem.mu_0));
+    EXPECT_NEAR(CertificateMargin(cert), expected, kMarginTol) << k1;
+  }
+}
+
 TEST(CertificateMargin, UnknownVerdictIsNotCertified) {
   // Every condition holds but the refutation found a violation: verdict "unknown".
   Certificate cert = Make(Mode::kStrict, SmallGains(), SmallConstants(), 1.0);

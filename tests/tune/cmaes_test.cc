@@ -148,12 +148,14 @@ SearchSpace Box(int n) {
 }
 
 TEST(DefaultSearchTest, SplitsTheBudgetWithoutCeres) {
-  const auto s = DefaultStages(500);
+  const auto s = DefaultStages(500, 8);
   ASSERT_EQ(s.size(), 2u);
   EXPECT_EQ(s[0].algorithm, "cmaes");
-  EXPECT_EQ(s[1].algorithm, "LN_COBYLA");
+  EXPECT_EQ(s[1].algorithm, "minimax");
   EXPECT_EQ(1 + s[0].evaluations + s[1].evaluations, 500);  // the initial point is the first
-  for (const auto& st : DefaultStages(kMinDefaultEvaluations)) EXPECT_GT(st.evaluations, 0);
+  EXPECT_EQ(s[1].evaluations, 45);                           // 5 (n + 1)
+  EXPECT_EQ(DefaultStages(200, 8)[1].evaluations, 40);       // a fifth
+  for (const auto& st : DefaultStages(kMinDefaultEvaluations, 1)) EXPECT_GT(st.evaluations, 0);
 }
 
 // The whole budget is used: CMA-ES to its last evaluation, the local stage by restarts after it
@@ -162,14 +164,43 @@ TEST(DefaultSearchTest, UsesTheWholeBudgetAndFindsTheOptimum) {
   const Eigen::Vector3d c(1.0, -0.5, 2.0);
   const ObjectiveFn f = [&](const Eigen::VectorXd& x, bool) { return Feasible((x - c).squaredNorm()); };
   TunerOptions o;
-  o.stages = DefaultStages(1000);
+  o.stages = DefaultStages(1000, 3);  // the local stage: 20 evaluations
   o.threads = 1;
   o.xtol_rel = 1e-6;
   const TuneSummary s = Tune(f, Box(3), Eigen::Vector3d::Zero(), o, nullptr, nullptr, nullptr);
   EXPECT_EQ(s.evaluations, 1000);
   EXPECT_EQ(s.stages[1].evaluations, o.stages[1].evaluations);
-  EXPECT_NE(s.stages[1].termination.find("restarts"), std::string::npos) << s.stages[1].termination;
   EXPECT_LT((s.best_x - c).cwiseAbs().maxCoeff(), 1e-3);
+}
+
+// The minimax stage on max(term_1, term_2, term_3) with a hard constraint: the optimum sits
+// on the kink where terms 1 and 2 are equal. Terms: (x - 1)^2 + y^2, (x + 1)^2 + y^2, and a
+// term that is never the largest there; constraint y >= 0.25 is active, so the optimum is
+// (0, 0.25) with cost 1.0625. COBYLA on the epigraph meets it to its xtol; 1e-4 in x is a
+// hundred times that on the [-3, 3] box.
+TEST(DefaultSearchTest, MinimaxStageSolvesTheEpigraphOfAMax) {
+  int calls = 0;
+  const ObjectiveFn f = [&](const Eigen::VectorXd& x, bool) {
+    ++calls;
+    Evaluation e;
+    e.terms = {std::pow(x[0] - 1.0, 2) + x[1] * x[1], std::pow(x[0] + 1.0, 2) + x[1] * x[1],
+               0.5 * x.squaredNorm()};
+    e.cost = std::max({e.terms[0], e.terms[1], e.terms[2]});
+    e.constraints = {0.25 - x[1]};
+    e.feasible = e.constraints[0] <= 0.0;
+    return e;
+  };
+  TunerOptions o;
+  o.stages = {{"minimax", 400}};
+  o.threads = 1;
+  o.xtol_rel = 1e-7;
+  const TuneSummary s = Tune(f, Box(2), Eigen::Vector2d(1.5, 2.0), o, nullptr, nullptr, nullptr);
+  EXPECT_TRUE(s.feasible);
+  EXPECT_NEAR(s.best_x[0], 0.0, 1e-4);
+  EXPECT_NEAR(s.best_x[1], 0.25, 1e-4);
+  EXPECT_NEAR(s.best_cost, 1.0625, 1e-6);
+  EXPECT_EQ(s.evaluations, 1 + 400) << s.stages[0].termination;  // restarted until the budget was spent
+  EXPECT_EQ(calls, s.evaluations);
 }
 
 // A noisy multimodal function with a hard constraint, two starts: the bytes do not depend on
@@ -188,7 +219,7 @@ TEST(DefaultSearchTest, SameBytesForOneAndTwoThreadsAndAfterAResume) {
     TuneSummary s[2];
     for (int t = 1; t <= 2; ++t) {
       TunerOptions o;
-      o.stages = DefaultStages(300);
+      o.stages = DefaultStages(300, 3);
       o.starts = starts;
       o.threads = t;
       o.seed = 9;
@@ -214,7 +245,7 @@ TEST(DefaultSearchTest, SameBytesForOneAndTwoThreadsAndAfterAResume) {
     return f(x, p);
   };
   TunerOptions o;
-  o.stages = DefaultStages(300);
+  o.stages = DefaultStages(300, 3);
   o.threads = 2;
   o.seed = 4;
   const TuneSummary reference = Tune(counted, Box(3), x0, o, nullptr, nullptr, nullptr);

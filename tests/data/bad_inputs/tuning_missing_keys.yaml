@@ -1,4 +1,4 @@
-# Bad-input case: a tuning section without its required keys gains, goals and stages
+# Bad-input case: a tuning section without its required keys gains and goals
 # Derived from valid/base.yaml (same line numbers unless lines were cut or added);
 # the message it must give is in expected.txt.
 schema_version: 1
