@@ -16,3 +16,10 @@ if(TARGET quadtune)
   add_dependencies(integration_assurance_cli_test quadtune)
   target_compile_definitions(integration_assurance_cli_test PRIVATE QUADTUNE_TEST_BIN="$<TARGET_FILE:quadtune>")
 endif()
+quadtune_add_test(integration_tuning_cli_test SOURCES tuning_cli_test.cc
+  LIBS nlohmann_json::nlohmann_json LABELS integration)
+if(TARGET quadtune)
+  add_dependencies(integration_tuning_cli_test quadtune)
+  target_compile_definitions(integration_tuning_cli_test PRIVATE QUADTUNE_TEST_BIN="$<TARGET_FILE:quadtune>"
+    QUADTUNE_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

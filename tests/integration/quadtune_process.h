@@ -148,13 +148,15 @@ inline std::string ShellQuote(const std::string& s) {
 /// ctest) with stdout and stderr captured to files in `capture_dir` (which must not be a
 /// directory the test inspects for left-over files). `exec` replaces the shell, so a crash of
 /// quadtune shows as a signal rather than as the shell's exit code 128 + n.
-inline ProcessResult RunQuadtune(const std::vector<std::string>& args, const fs::path& capture_dir) {
+/// `stdin_file` is what quadtune reads on stdin (/dev/null unless given).
+inline ProcessResult RunQuadtune(const std::vector<std::string>& args, const fs::path& capture_dir,
+                                 const fs::path& stdin_file = "/dev/null") {
   ProcessResult r;
   const std::string bin = QuadtuneBinary();
   const fs::path out = capture_dir / "stdout.txt", err = capture_dir / "stderr.txt";
   r.command = "exec " + ShellQuote(bin);
   for (const auto& a : args) r.command += " " + ShellQuote(a);
-  const std::string full = r.command + " </dev/null >" + ShellQuote(out.string()) + " 2>" +
+  const std::string full = r.command + " <" + ShellQuote(stdin_file.string()) + " >" + ShellQuote(out.string()) + " 2>" +
                            ShellQuote(err.string());
   const int status = std::system(full.c_str());
   if (status != -1 && WIFEXITED(status)) {
