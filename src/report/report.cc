@@ -1488,7 +1488,7 @@ struct Builder {
       "error) but gives neither its law in full nor its gains. quadtune's RB-SMC is a "
       "reconstruction of [36]'s structure -- backstepping on the position loop giving the "
       "thrust and the desired attitude, sliding mode on the attitude loop -- written down in "
-      "shared/design/rbsmc.md, and tuned here, as the paper says it did by hand, to at most "
+      "src/control/rb_smc_controller.h, and tuned here, as the paper says it did by hand, to at most "
       "DOB-DSC's steady RMSE with the gentlest inputs. Every RB-SMC number below is about this "
       "reconstruction.";
 
@@ -1617,7 +1617,7 @@ struct Builder {
     s.Paragraph("Each statement of Section 4 of the paper (" + StrAt(run.reproduce, "paper", "Ha & Park") +
                 ") that a simulation can check, beside what quadtune finds (reproduce.json, claims). "
                 "DOB-DSC flies the paper's gains on the paper's problem. RB-SMC is quadtune's "
-                "reconstruction of the structure of the paper's reference [36] (shared/design/rbsmc.md; "
+                "reconstruction of the structure of the paper's reference [36] (src/control/rb_smc_controller.h; "
                 "the paper gives neither its law in full nor its gains), tuned to DOB-DSC's steady RMSE: "
                 "see the section RB-SMC below.");
     const ordered_json& claims = At(run.reproduce, "claims");
@@ -1766,7 +1766,7 @@ struct Builder {
       t.note = "Options: switching " + std::string(control::ToString(o.switching)) + ", thrust inversion " +
                std::string(control::ToString(o.thrust_inversion)) + ", attitude derivatives " +
                std::string(control::ToString(o.attitude_derivatives)) +
-               " (shared/design/rbsmc.md says what each gain and option is).";
+               " (src/control/rb_smc_controller.h says what each gain and option is).";
       s.AddTable(std::move(t));
     }
     doc.sections.push_back(std::move(s));

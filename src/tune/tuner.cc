@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <map>
 #include <mutex>
 
@@ -90,14 +91,29 @@ class StartContext {
   StartContext(Shared* shared, int start, int threads, StartResult* result)
       : s_(shared), start_(start), parallel_ok_(threads > 1), threads_(threads), result_(result) {}
 
-  bool Stopped() const { return s_->stop != nullptr && s_->stop->load(); }
+  bool Stopped() const { return error_ != nullptr || (s_->stop != nullptr && s_->stop->load()); }
+
+  /// The journal's InputError, if a record was made at another point. NLopt swallows an
+  /// exception thrown in its callbacks (the stage would just end "FAILURE"), so the error is
+  /// kept here, the start stops, and Tune rethrows it: a foreign journal is never silently
+  /// taken for a failed stage.
+  std::exception_ptr error() const { return error_; }
+
+  std::optional<Evaluation> Replay(int index, const Eigen::VectorXd& u) {
+    if (s_->log == nullptr) return std::nullopt;
+    try {
+      return s_->log->Replay(start_, index, u);
+    } catch (const InputError&) {
+      if (error_ == nullptr) error_ = std::current_exception();
+      throw;
+    }
+  }
 
   const Evaluation& Evaluate(const Eigen::VectorXd& u) {
     // The last few points are cached: NLopt asks for constraints separately at the same point.
     for (const auto& [cu, ce] : cache_)
       if (cu == u) return ce;
-    std::optional<Evaluation> replay;
-    if (s_->log != nullptr) replay = s_->log->Replay(start_, index_, u);
+    std::optional<Evaluation> replay = Replay(index_, u);
     const bool replayed = replay.has_value();
     Evaluation e = replayed ? std::move(*replay) : s_->objective(s_->space.ToPhysical(u), parallel_ok_);
     return Commit(u, std::move(e), replayed);
@@ -108,9 +124,7 @@ class StartContext {
   std::vector<Evaluation> EvaluateBatch(const std::vector<Eigen::VectorXd>& us) {
     const int m = static_cast<int>(us.size());
     std::vector<std::optional<Evaluation>> got(us.size());
-    if (s_->log != nullptr) {
-      for (int k = 0; k < m; ++k) got[static_cast<std::size_t>(k)] = s_->log->Replay(start_, index_ + k, us[static_cast<std::size_t>(k)]);
-    }
+    for (int k = 0; k < m; ++k) got[static_cast<std::size_t>(k)] = Replay(index_ + k, us[static_cast<std::size_t>(k)]);
     std::vector<int> todo;
     for (int k = 0; k < m; ++k)
       if (!got[static_cast<std::size_t>(k)]) todo.push_back(k);
@@ -204,6 +218,7 @@ class StartContext {
   StageResult* stage_result_ = nullptr;
   int index_ = 0;
   int stage_ = -1;
+  std::exception_ptr error_;
   bool first_ = true;
   bool keep_residuals_ = false;
   Evaluation best_;
@@ -585,8 +600,9 @@ TuneSummary Tune(const ObjectiveFn& objective, const SearchSpace& space, const E
   // Dynamic: starts take unequal time (an adaptive step count per gain set, early stops), so a
   // thread that is done takes the next start. Results do not depend on which thread runs which.
   const bool parallel_starts = starts > 1 && threads > 1;
-#pragma omp parallel for schedule(dynamic, 1) num_threads(parallel_starts ? threads : 1)
-  for (int i = 0; i < starts; ++i) {
+  // ParallelFor carries an exception out of the parallel region (a journal of another run
+  // throws InputError from Replay): the error reaches the caller instead of terminating.
+  ParallelFor(starts, parallel_starts ? threads : 1, [&](int i) {
     StartResult& result = summary.starts[static_cast<std::size_t>(i)];
     result.seed = SplitSeed(options.seed, static_cast<std::uint64_t>(i));
     StartContext ctx(&shared, i, parallel_starts ? 1 : threads, &result);
@@ -617,7 +633,8 @@ TuneSummary Tune(const ObjectiveFn& objective, const SearchSpace& space, const E
     result.best_cost = ctx.best().cost;
     result.feasible = ctx.best().feasible;
     histories[static_cast<std::size_t>(i)] = std::move(ctx.history());
-  }
+    if (ctx.error() != nullptr) std::rethrow_exception(ctx.error());
+  });
   // Serial reductions in start order.
   summary.history = std::move(initial.history());
   for (auto& h : histories) {

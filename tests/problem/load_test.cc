@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <numbers>
 #include <random>
 #include <string>
@@ -667,6 +669,36 @@ TEST(ProblemFuzzRegression, CommaOutsideAFlowCollectionIsASyntaxErrorNotAHang) {
       EXPECT_NE(std::string(e.what()).find("comma.yaml:"), std::string::npos) << e.what();
     }
   }
+}
+
+}  // namespace
+}  // namespace quadtune::problem
+
+namespace quadtune::problem {
+namespace {
+
+/// problems/smoke.yaml with its stages list replaced by `replacement`.
+std::string SmokeWithout(const std::string& replacement) {
+  std::ifstream f(std::string(QUADTUNE_TEST_SOURCE_DIR) + "/problems/smoke.yaml");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  const std::string text = ss.str();
+  const std::size_t a = text.find("  stages:\n");
+  const std::size_t b = text.find("\nscenarios:\n");
+  EXPECT_NE(a, std::string::npos);
+  return text.substr(0, a) + replacement + text.substr(b + 1);
+}
+
+// Without stages the tuning section runs the default search: tune::DefaultStages of
+// `evaluations` (500 when absent) and the number of tuned parameters (8 in smoke.yaml); the
+// resolved problem writes the stages out and loads back to the same options.
+TEST(ProblemTuning, NoStagesMeansTheDefaultSearch) {
+  const Problem a = LoadProblemString(SmokeWithout(""), "smoke_default.yaml");
+  EXPECT_EQ(a.tuning.tuner.stages, tune::DefaultStages(tune::kDefaultEvaluations, 8));
+  const Problem b = LoadProblemString(SmokeWithout("  evaluations: 120\n"), "smoke_120.yaml");
+  EXPECT_EQ(b.tuning.tuner.stages, tune::DefaultStages(120, 8));
+  const Problem c = LoadProblemString(SaveProblemString(b), "resaved.yaml");
+  EXPECT_EQ(c.tuning.tuner, b.tuning.tuner);
 }
 
 }  // namespace

@@ -401,7 +401,7 @@ TEST(ReportReproduceTest, ShowsTheClaimsTheTablesAndBothControllersPerScenario) 
   EXPECT_EQ(sections.front(), "claims") << "the claims come right after the verdict box";
   // RB-SMC is said to be a reconstruction, with where it is written down.
   EXPECT_NE(md.find("reconstruction of [36]'s structure"), std::string::npos);
-  EXPECT_NE(md.find("shared/design/rbsmc.md"), std::string::npos);
+  EXPECT_NE(md.find("src/control/rb_smc_controller.h"), std::string::npos);
   EXPECT_NE(md.find("| Metric | DOB-DSC nominal | DOB-DSC noise | RB-SMC nominal | RB-SMC noise |"), std::string::npos) << md;
   EXPECT_NE(md.find("n/a (no disturbance observer)"), std::string::npos);
   EXPECT_NE(md.find("quadtune reproduce --out " + tmp.path().string()), std::string::npos);

@@ -176,5 +176,26 @@ TEST(TunerTest, InterruptedAndResumedRunEqualsAnUninterruptedOne) {
   std::filesystem::remove_all(dir);
 }
 
+// A journal whose records were made at other points (here: another seed under the same
+// fingerprint) is an InputError out of Tune, also when the starts run in parallel: the error
+// used to be thrown inside the parallel region, which terminates the process.
+TEST(TunerTest, AForeignJournalIsAnInputErrorFromParallelStarts) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("quadtune_foreign_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "journal.jsonl").string();
+  const ObjectiveFn f = [](const Eigen::VectorXd& x, bool) { return Value(x.squaredNorm()); };
+  TunerOptions o = Stages({{"GN_CRS2_LM", 40}}, 2, 2);
+  {
+    JsonlJournal journal(path, false, "same");
+    (void)Tune(f, Box(2, -2, 2), Eigen::Vector2d(1, 1), o, &journal, nullptr, nullptr);
+  }
+  o.seed = 8;
+  JsonlJournal journal(path, true, "same");
+  EXPECT_THROW((void)Tune(f, Box(2, -2, 2), Eigen::Vector2d(1, 1), o, &journal, nullptr, nullptr),
+               InputError);
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace quadtune::tune
