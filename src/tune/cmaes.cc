@@ -20,22 +20,34 @@ double ReflectIntoUnit(double x) {
 
 namespace {
 
-/// Strategy parameters of Table 1 for dimension n and population lambda (positive weights).
+/// Strategy parameters of Table 1 for dimension n and population lambda, with the negative
+/// weights of active CMA-ES (the tutorial's default): the worst candidates shrink C along
+/// their directions.
 struct Strategy {
   int n = 0, lambda = 0, mu = 0;
-  Eigen::VectorXd w;  // w_1..w_mu, sum 1
+  Eigen::VectorXd w;  // w_1..w_lambda: positive part sums to 1, negative part to -alpha_min
   double mueff = 0, c_sigma = 0, d_sigma = 0, c_c = 0, c_1 = 0, c_mu = 0, chi_n = 0;
 
   Strategy(int n_, int lambda_) : n(n_), lambda(lambda_), mu(lambda_ / 2) {
-    w.resize(mu);
-    for (int i = 0; i < mu; ++i) w[i] = std::log((lambda + 1) / 2.0) - std::log(i + 1.0);  // (49)
-    w /= w.sum();
-    mueff = 1.0 / w.squaredNorm();                                                // (8)
+    Eigen::VectorXd wp(lambda);
+    for (int i = 0; i < lambda; ++i) wp[i] = std::log((lambda + 1) / 2.0) - std::log(i + 1.0);  // (49)
+    const double pos = wp.head(mu).sum(), pos2 = wp.head(mu).squaredNorm();
+    const double neg = wp.tail(lambda - mu).sum(), neg2 = wp.tail(lambda - mu).squaredNorm();
+    mueff = pos * pos / pos2;                                                     // (8)
+    const double mueff_minus = neg2 > 0.0 ? neg * neg / neg2 : 0.0;
     c_sigma = (mueff + 2.0) / (n + mueff + 5.0);                                  // (55)
     d_sigma = 1.0 + 2.0 * std::max(0.0, std::sqrt((mueff - 1.0) / (n + 1.0)) - 1.0) + c_sigma;
     c_c = (4.0 + mueff / n) / (n + 4.0 + 2.0 * mueff / n);                       // (56)
     c_1 = 2.0 / ((n + 1.3) * (n + 1.3) + mueff);                                  // (57)
-    c_mu = std::min(1.0 - c_1, 2.0 * (mueff - 2.0 + 1.0 / mueff) / ((n + 2.0) * (n + 2.0) + mueff));
+    c_mu = std::min(1.0 - c_1 - 1e-8,                                             // (58)
+                    2.0 * (mueff - 2.0 + 1.0 / mueff) / ((n + 2.0) * (n + 2.0) + mueff));
+    // (50)-(53): the negative weights scaled by the smallest of three bounds.
+    const double alpha_min = std::min({1.0 + c_1 / c_mu, 1.0 + 2.0 * mueff_minus / (mueff + 2.0),
+                                       (1.0 - c_1 - c_mu) / (n * c_mu)});
+    w.resize(lambda);
+    for (int i = 0; i < lambda; ++i) {
+      w[i] = wp[i] >= 0.0 ? wp[i] / pos : (neg != 0.0 ? alpha_min * wp[i] / std::abs(neg) : 0.0);
+    }
     chi_n = std::sqrt(static_cast<double>(n)) * (1.0 - 1.0 / (4.0 * n) + 1.0 / (21.0 * n * n));
   }
 };
@@ -117,14 +129,18 @@ CmaesResult RunCmaes(const Eigen::VectorXd& u0, int budget, const CmaesOptions& 
       const bool h_sigma = ps_norm / std::sqrt(1.0 - std::pow(1.0 - s.c_sigma, 2.0 * (g + 1))) <
                            (1.4 + 2.0 / (n + 1.0)) * s.chi_n;
       p_c = (1.0 - s.c_c) * p_c + (h_sigma ? std::sqrt(s.c_c * (2.0 - s.c_c) * s.mueff) : 0.0) * y_w;
-      // (47): rank-one and rank-mu update (positive weights sum to 1).
+      // (46)-(47): rank-one and rank-mu update; a negative weight is rescaled by
+      // n / ||C^{-1/2} y_i||^2 so that the update stays positive definite.
       const double delta_h = (h_sigma ? 0.0 : 1.0) * s.c_c * (2.0 - s.c_c);
       Eigen::MatrixXd rank_mu = Eigen::MatrixXd::Zero(n, n);
-      for (int i = 0; i < s.mu; ++i) {
+      for (int i = 0; i < lambda; ++i) {
         const Eigen::VectorXd& yi = y[static_cast<std::size_t>(order[static_cast<std::size_t>(i)])];
-        rank_mu += s.w[i] * yi * yi.transpose();
+        double wi = s.w[i];
+        if (wi < 0.0) wi *= n / std::max(1e-300, (B * (B.transpose() * yi).cwiseQuotient(D)).squaredNorm());
+        rank_mu += wi * yi * yi.transpose();
       }
-      C = (1.0 + s.c_1 * delta_h - s.c_1 - s.c_mu) * C + s.c_1 * p_c * p_c.transpose() + s.c_mu * rank_mu;
+      C = (1.0 + s.c_1 * delta_h - s.c_1 - s.c_mu * s.w.sum()) * C + s.c_1 * p_c * p_c.transpose() +
+          s.c_mu * rank_mu;
       C = 0.5 * (C + C.transpose());
       // (44): step size; capped so that one standard deviation never exceeds the box.
       sigma *= std::exp((s.c_sigma / s.d_sigma) * (ps_norm / s.chi_n - 1.0));
