@@ -4,6 +4,9 @@
 // [Hansen2016, "The CMA Evolution Strategy: A Tutorial", arXiv:1604.00772, Table 1 and
 // eqs. (39)-(47)]; the equation numbers below are the tutorial's.
 //
+// The weights are those of active CMA-ES (the tutorial's default, eqs. (49)-(53)): the worse
+// half of a generation gets negative weights and shrinks C along its directions.
+//
 // What differs from the textbook, and why:
 // - Ranking: candidates are ranked by Better() (feasible before infeasible, then cost, then
 //   total constraint violation), i.e. Deb's feasibility rules, so the hard goals steer the

@@ -172,8 +172,24 @@ def main():
     ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3, 4, 5])
     ap.add_argument("--methods", nargs="+", default=["quadtune", "cmaes", "tpe"])
     ap.add_argument("--out", required=True, help="path prefix: writes PREFIX.json and PREFIX.md")
+    ap.add_argument("--merge", nargs="+", default=[],
+                    help="instead of running: the runs of these earlier outputs (PREFIX.json), "
+                         "later files replacing a (problem, method, budget, seed) of earlier ones")
     a = ap.parse_args()
     runs = []
+    if a.merge:
+        keyed = {}
+        for path in a.merge:
+            with open(path) as f:
+                for r in json.load(f)["runs"]:
+                    if r["best_cost"] is None:
+                        r["best_cost"] = math.inf
+                    keyed[(r["problem"], r["method"], r["budget"], r["seed"])] = r
+        runs = list(keyed.values())
+        a.problem = []
+        a.methods = list(dict.fromkeys(r["method"] for r in runs))
+        a.budgets = sorted({r["budget"] for r in runs})
+        a.seeds = sorted({r["seed"] for r in runs})
     tmpdir = tempfile.mkdtemp(prefix="quadtune_peers_")
     for problem in [without_stages(p, tmpdir) for p in a.problem]:
         for seed in a.seeds:
