@@ -118,7 +118,14 @@ void ReadTuning(YamlReader& r, const YAML::Node& n, const std::string& path,
   }
   if (goals.IsSequence()) r.AddLocated(t->objective.Validate(path + "."));
   long long v = 0;
-  if (r.ReadInt(n, path, "starts", &v)) t->tuner.starts = static_cast<int>(v);
+  // Counts are range-checked at full width before the int cast (4294967297 is not 1).
+  if (r.ReadInt(n, path, "starts", &v)) {
+    if (v < 1 || v > 100'000) {
+      r.Error(n["starts"], path + ".starts", "expected starts in [1, 100000], got " + std::to_string(v));
+    } else {
+      t->tuner.starts = static_cast<int>(v);
+    }
+  }
   r.ReadUint64(n, path, "seed", &t->tuner.seed);
   r.ReadDouble(n, path, "xtol_rel", &t->tuner.xtol_rel);
   if (r.ReadString(n, path, "certificate", &s)) {
@@ -169,7 +176,14 @@ void ReadTuning(YamlReader& r, const YAML::Node& n, const std::string& path,
       tune::StageOptions st;
       r.ReadString(stages[i], p, "algorithm", &st.algorithm);
       long long e = 0;
-      if (r.ReadInt(stages[i], p, "evaluations", &e)) st.evaluations = static_cast<int>(e);
+      if (r.ReadInt(stages[i], p, "evaluations", &e)) {
+        if (e < 1 || e > 1'000'000'000) {
+          r.Error(stages[i]["evaluations"], p + ".evaluations",
+                  "expected a budget in [1, 1000000000] evaluations, got " + std::to_string(e));
+          continue;
+        }
+        st.evaluations = static_cast<int>(e);
+      }
       t->tuner.stages.push_back(st);
     }
     if (r.Has(n, "evaluations")) {

@@ -356,7 +356,9 @@ class DocumentStarts : public YAML::EventHandler {
   void OnDocumentStart(const YAML::Mark& mark) override { start = mark; }
   void OnDocumentEnd() override {}
   void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
-  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override {
+    if (aliases++ == 0) first_alias = mark;
+  }
   void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
                 const std::string&) override {}
   void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
@@ -366,6 +368,8 @@ class DocumentStarts : public YAML::EventHandler {
                   YAML::EmitterStyle::value) override {}
   void OnMapEnd() override {}
   YAML::Mark start = YAML::Mark::null_mark();
+  int aliases = 0;
+  YAML::Mark first_alias = YAML::Mark::null_mark();
 };
 
 /// yaml-cpp 0.7 (Debian 12) never returns from YAML::LoadAll on some inputs -- a ',' outside
@@ -374,7 +378,12 @@ class DocumentStarts : public YAML::EventHandler {
 /// until memory runs out (found by tests/fuzz). Walks the documents first and returns true,
 /// with the position, when a document starts where the previous one started (a real next
 /// document starts after the previous one's '---' at least). Throws what the parser throws.
-bool StuckAt(const std::string& text, YAML::Mark* mark) {
+///
+/// Also reports the first alias (`*name`) in `alias` (line < 0 when there is none): quadtune's
+/// files never need one, and a few nested aliases of aliases expand into an exponentially large
+/// document (a 2 KB "billion laughs" file kept the loader busy for minutes), so they are
+/// refused before any node is built.
+bool StuckAt(const std::string& text, YAML::Mark* mark, YAML::Mark* alias) {
   std::istringstream in(text);
   YAML::Parser parser(in);
   DocumentStarts h;
@@ -386,6 +395,8 @@ bool StuckAt(const std::string& text, YAML::Mark* mark) {
     }
     previous = h.start.pos;
   }
+  *alias = h.first_alias;
+  if (h.aliases == 0) alias->line = -1;
   return false;
 }
 
@@ -410,10 +421,17 @@ bool ParseYaml(const std::string& text, const std::string& expected, YamlReader*
   if (!ok) return false;
   std::vector<YAML::Node> documents;
   try {
-    if (YAML::Mark stuck; StuckAt(text, &stuck)) {
+    YAML::Mark alias;
+    if (YAML::Mark stuck; StuckAt(text, &stuck, &alias)) {
       reader->ErrorLine(stuck.line + 1, stuck.column + 1, "(syntax)",
                         "invalid YAML: the parser cannot go on from here (a ',' outside [...] "
                         "or {...}?)");
+      return false;
+    }
+    if (alias.line >= 0) {
+      reader->ErrorLine(alias.line + 1, alias.column + 1, "(syntax)",
+                        "YAML aliases (*name) are not accepted: write the value out (an alias "
+                        "of aliases can expand a small file exponentially)");
       return false;
     }
     documents = YAML::LoadAll(text);
