@@ -1,6 +1,7 @@
 // Strict loader of problem and gains files (schema_version 1). See README "Problem files".
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <numbers>
@@ -760,12 +761,28 @@ Problem Load(const std::string& text, const std::string& file_name) {
   return p;
 }
 
+/// Problem and gains files are a few KB; anything above this is not one (and a device such as
+/// /dev/zero would be read until memory runs out).
+constexpr std::uintmax_t kMaxInputBytes = 16u << 20;
+
 std::string ReadFile(const std::string& path) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (!ec && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) {
+    throw InputError(path + ": not a regular file (expected a YAML problem or gains file)");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open the file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  std::string text;
+  char buf[65536];
+  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+    text.append(buf, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMaxInputBytes) {
+      throw InputError(path + ": larger than " + std::to_string(kMaxInputBytes >> 20) +
+                       " MiB; a problem or gains file is a few KB");
+    }
+  }
+  return text;
 }
 
 ControllerSpec LoadGains(const std::string& text, const std::string& file_name) {

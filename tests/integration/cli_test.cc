@@ -326,6 +326,25 @@ TEST(CliUsage, BadProblemLeavesAnExistingOutputDirectoryUntouched) {
 // ------------------------------------------------------------------------------------------------
 // check
 
+// A device or an oversized file is refused at once, not read until memory runs out.
+TEST(CliCheck, RefusesDevicesAndOversizedFiles) {
+  QUADTUNE_REQUIRE_BINARY();
+  TempDir tmp;
+  const ProcessResult dev = RunQuadtune({"check", "/dev/zero"}, tmp.path());
+  ASSERT_TRUE(dev.exited) << dev.Describe();
+  EXPECT_EQ(dev.exit_code, 2);
+  EXPECT_TRUE(Contains(dev.err, "/dev/zero: not a regular file")) << dev.err;
+  const fs::path big = tmp.path() / "big.yaml";
+  {
+    std::ofstream f(big, std::ios::binary);
+    const std::string line(1023, '#');
+    for (int i = 0; i < 17 * 1024; ++i) f << line << "\n";  // 17 MiB of comments
+  }
+  const ProcessResult r = RunQuadtune({"check", big.string()}, tmp.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(Contains(r.err, "larger than 16 MiB")) << r.err;
+}
+
 TEST(CliCheck, CheckPrintsTheResolvedProblemThatLoadsBackEqual) {
   QUADTUNE_REQUIRE_BINARY();
   TempDir work;
