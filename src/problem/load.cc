@@ -203,6 +203,16 @@ SimulationKnown ReadSimulation(YamlReader& r, const YAML::Node& n, const std::st
   long long max_steps = 0;
   if (r.ReadInt(n, path, "max_steps", &max_steps)) o->max_steps = max_steps;
   r.AddLocated(o->Validate(path + "."));
+  // The metrics grid is stored sample by sample: bound it (max_steps bounds integrator steps,
+  // not samples; sample_period 1e-9 over 20 s ran for most of an hour).
+  constexpr double kMaxSamples = 1e7;
+  if (known.duration && known.sample_period && o->duration / o->sample_period > kMaxSamples) {
+    const bool given = r.Has(n, "sample_period");
+    r.Error(given ? n["sample_period"] : n["duration"], path + (given ? ".sample_period" : ".duration"),
+            "duration / sample_period = " + Num(o->duration / o->sample_period) +
+                " metric samples per run; at most 1e7 are allowed (a longer sample_period, or a "
+                "shorter duration)");
+  }
   return known;
 }
 
