@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <sstream>
 #include <string>
 
@@ -31,10 +30,14 @@ std::string Read(const fs::path& p) {
 
 /// problems/smoke.yaml with its stages list replaced by `evaluations: N` (the default search).
 fs::path SmokeWithDefaultSearch(const fs::path& dir, int evaluations) {
+  // Plain string search, not std::regex: gcc 12 at -O1 (the asan preset) reports a false
+  // maybe-uninitialized inside <regex>, which -Werror turns into a build failure.
   const std::string text = Read(SourceDir() / "problems" / "smoke.yaml");
-  const std::string out = std::regex_replace(
-      text, std::regex("  stages:\n(    - [^\n]*\n)+"), "  evaluations: " + std::to_string(evaluations) + "\n");
-  EXPECT_NE(out, text);
+  const std::size_t a = text.find("  stages:\n");
+  const std::size_t b = text.find("\nscenarios:\n");
+  EXPECT_TRUE(a != std::string::npos && b != std::string::npos && a < b);
+  const std::string out = text.substr(0, a) + "  evaluations: " + std::to_string(evaluations) + "\n" +
+                          text.substr(b + 1);
   const fs::path p = dir / "smoke_default.yaml";
   std::ofstream(p) << out;
   return p;
