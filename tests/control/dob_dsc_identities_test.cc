@@ -1,4 +1,4 @@
-// The closed-loop identities of shared/design/equations.md ("Identities the tests can check"),
+// The closed-loop identities of the law in src/control/dob_dsc_controller.h (its error dynamics),
 // checked at random states with exact time derivatives: ComputeDobDscTerms is instantiated with
 // a dual number whose derivative parts are the closed-loop x' (plant accelerations from
 // PlantAccelerations with the true disturbances, controller z' from the law itself). Every

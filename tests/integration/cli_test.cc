@@ -2,8 +2,8 @@
 // and its exit code, stdout, stderr and output files are checked.
 //
 // The numbers of the full paper run come from an independent implementation of
-// shared/design/equations.md (RK4 at 1 ms, the unstated choices of problems/ha_park_2022.yaml;
-// see shared/data/README.md and issue 2, "How you know it is right"), so they are a legitimate
+// the controller as src/control/dob_dsc_controller.h states it (RK4 at 1 ms, the unstated
+// choices of problems/ha_park_2022.yaml; issue 2, "How you know it is right"), so they are a legitimate
 // oracle for the whole chain problem file -> loader -> closed loop -> metrics -> metrics.json.
 #include <algorithm>
 #include <cmath>
@@ -630,7 +630,7 @@ TEST(CliPaperRun, MatchesTheIndependentImplementation) {
   ASSERT_EQ(m["status"], "ok") << m.dump(2);
   EXPECT_EQ(m["sim_seconds"].get<double>(), 60.0);
 
-  // shared/data/README.md: RMS of ||p - p_r|| over [20, 60] s = 0.0088983, i.e. 0.00890 to three
+  // The independent reference trace: RMS of ||p - p_r|| over [20, 60] s = 0.0088983, i.e. 0.00890 to three
   // significant digits; per axis 0.00629, 0.00629 and below 1e-4 (issue 2).
   auto three_digits = [](double v, double want) { return std::abs(v - want) < 0.5e-5; };
   const double rmse = m["rmse_steady"].get<double>();

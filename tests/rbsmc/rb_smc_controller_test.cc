@@ -1,4 +1,4 @@
-// RB-SMC's own predictions (shared/design/rbsmc.md): the sliding identity of the inner loop, the
+// RB-SMC's own predictions (src/control/rb_smc_controller.h): the sliding identity of the inner loop, the
 // designed error dynamics of the outer loop, the steady error a constant force disturbance
 // leaves with and without the switching term, and the paper scenario with the starting gains.
 #include "control/rb_smc_controller.h"
