@@ -51,6 +51,12 @@ int RunVerify(const VerifyArgs& a, Context& ctx) {
   dir.Commit();
   ctx.out << "quadtune verify " << p.name << ": " << certify::VerdictSummary(cert) << "wrote "
           << dir.File("certificate.json") << "\n";
+  if (!p.airframe.actuation.ideal()) {
+    ctx.err << "quadtune verify: note: Theorem 1 is about the paper's plant, which takes (F, tau) "
+               "exactly; this problem declares actuation: rotors (allocation, limits, lag, delay), "
+               "which the certificate does not cover: its runs and its refutation use the ideal "
+               "plant (docs/actuation.md)\n";
+  }
   if (!cert.violations.empty()) {
     ctx.err << "quadtune verify: " << cert.violations.size()
             << " VIOLATION(S): the certificate is refuted or its evidence does not support it "

@@ -10,7 +10,17 @@ namespace quadtune::cost {
 
 MetricsAccumulator::MetricsAccumulator(const model::Airframe& airframe,
                                        const MetricsOptions& options)
-    : airframe_(airframe), options_(options) {}
+    : airframe_(airframe), options_(options) {
+  if (airframe.layout != model::RotorLayout::kQuadPlus) allocator_.emplace(airframe.Rotors());
+  realised_ = !airframe.actuation.ideal();
+  if (realised_) {
+    const std::vector<model::Rotor> rotors = airframe.Rotors();
+    w2_max_.resize(static_cast<int>(rotors.size()));
+    for (std::size_t i = 0; i < rotors.size(); ++i) {
+      w2_max_[static_cast<int>(i)] = rotors[i].w_max * rotors[i].w_max;
+    }
+  }
+}
 
 void MetricsAccumulator::OnSample(std::int64_t /*k*/, const sim::Sample& s) {
   const Eigen::Vector3d e = s.x.p - s.r.p;
@@ -24,16 +34,46 @@ void MetricsAccumulator::OnSample(std::int64_t /*k*/, const sim::Sample& s) {
   tau_max_ = tau_max_.cwiseMax(s.u.tau.cwiseAbs());
   sum_tau2_ += s.u.tau.cwiseAbs2();
   cos_tilt_min_ = std::min(cos_tilt_min_, sim::CosTilt(s.x.q));
-  const model::RotorCommand rc = model::MixInverse(airframe_, F, s.u.tau);
-  const Eigen::Vector4d usage = rc.w_squared / (airframe_.w_max * airframe_.w_max);
-  if (n_ == 0) {
-    usage_max_ = usage.maxCoeff();
-    usage_min_ = usage.minCoeff();
+  // The command's rotor usage: what the controller asks of each rotor, unclipped.
+  double u_max = 0.0, u_min = 0.0;
+  bool saturated = false;
+  if (!allocator_) {
+    const model::RotorCommand rc = model::MixInverse(airframe_, F, s.u.tau);
+    const Eigen::Vector4d usage = rc.w_squared / (airframe_.w_max * airframe_.w_max);
+    u_max = usage.maxCoeff();
+    u_min = usage.minCoeff();
+    saturated = rc.saturated();
+  } else {
+    const model::RotorVector w2 =
+        allocator_->Unconstrained(Eigen::Vector4d(F, s.u.tau[0], s.u.tau[1], s.u.tau[2]));
+    const model::RotorVector usage = w2.cwiseQuotient(allocator_->upper());
+    u_max = usage.maxCoeff();
+    u_min = usage.minCoeff();
+    saturated = (w2.array() < allocator_->lower().array()).any() ||
+                (w2.array() > allocator_->upper().array()).any();
   }
-  usage_max_ = std::max(usage_max_, usage.maxCoeff());
-  usage_min_ = std::min(usage_min_, usage.minCoeff());
+  if (n_ == 0) {
+    usage_max_ = u_max;
+    usage_min_ = u_min;
+  }
+  usage_max_ = std::max(usage_max_, u_max);
+  usage_min_ = std::min(usage_min_, u_min);
   if (F <= 0.0) ++n_nonpos_;
-  if (F <= 0.0 || rc.saturated()) ++n_sat_;
+  if (F <= 0.0 || saturated) ++n_sat_;
+  if (realised_) {
+    const double dF = std::abs(F - s.realised.F);
+    const Eigen::Vector3d dtau = (s.u.tau - s.realised.tau).cwiseAbs();
+    unalloc_f_max_ = std::max(unalloc_f_max_, dF);
+    unalloc_f2_ += dF * dF;
+    unalloc_tau_max_ = unalloc_tau_max_.cwiseMax(dtau);
+    unalloc_tau2_ += dtau.cwiseAbs2();
+    if (s.allocation_limited) ++n_limited_;
+    if (s.rotor_w2.size() > 0) {
+      const model::RotorVector usage = s.rotor_w2.cwiseQuotient(w2_max_);
+      if (peak_usage_.size() == 0) peak_usage_ = usage;
+      peak_usage_ = peak_usage_.cwiseMax(usage);
+    }
+  }
   Eigen::Vector3d eq = s.x.q - s.s.q_d;
   // Yaw error wrapped to [-pi, pi]; remainder() returns |x| <= pi unchanged, so skip the call.
   if (std::abs(eq[2]) > std::numbers::pi) eq[2] = std::remainder(eq[2], 2.0 * std::numbers::pi);
@@ -84,6 +124,15 @@ Metrics MetricsAccumulator::Finish(const sim::SimulationResult& result) const {
     m.thrust_nonpositive_fraction = static_cast<double>(n_nonpos_) / n;
     m.rotor_usage_max = usage_max_;
     m.rotor_usage_min = usage_min_;
+    if (realised_) {
+      m.actuation.present = true;
+      m.actuation.unallocated_thrust_max = unalloc_f_max_;
+      m.actuation.unallocated_thrust_rms = std::sqrt(unalloc_f2_ / n);
+      m.actuation.unallocated_torque_max = unalloc_tau_max_;
+      m.actuation.unallocated_torque_rms = (unalloc_tau2_ / n).cwiseSqrt();
+      m.actuation.limited_fraction = static_cast<double>(n_limited_) / n;
+      m.actuation.rotor_peak_usage.assign(peak_usage_.data(), peak_usage_.data() + peak_usage_.size());
+    }
     m.attitude_error_max = eq_max_;
     // Settling: the first sample time after which the error never leaves the band.
     if (!any_out_) {

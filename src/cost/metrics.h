@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -52,6 +53,18 @@ struct Metrics {
   /// min over samples and rotors of w_i^2 / w_max^2: < 0 means a rotor would have to push down.
   double rotor_usage_min = kNaN;
   std::vector<Eigen::Vector3d> steady_errors;  ///< e_p in the window, if kept.
+
+  /// What the rotors realised (`actuation: rotors` only; `present` false for the ideal plant,
+  /// and then absent from metrics.json). Commanded minus realised, over the run.
+  struct Actuation {
+    bool present = false;
+    double unallocated_thrust_max = kNaN;  ///< max |F - F_realised| [N].
+    double unallocated_thrust_rms = kNaN;  ///< RMS of F - F_realised [N].
+    Eigen::Vector3d unallocated_torque_max = Eigen::Vector3d::Constant(kNaN);  ///< [N m].
+    Eigen::Vector3d unallocated_torque_rms = Eigen::Vector3d::Constant(kNaN);  ///< [N m].
+    double limited_fraction = kNaN;  ///< Share of samples with the allocator at a limit.
+    std::vector<double> rotor_peak_usage;  ///< Per rotor, max w_i^2 / w_max,i^2 actually flown.
+  } actuation;
 };
 
 /// Observer that accumulates Metrics; call Finish() after Simulate().
@@ -64,6 +77,14 @@ class MetricsAccumulator final : public sim::SampleObserver {
  private:
   model::Airframe airframe_;
   MetricsOptions options_;
+  // The rotor layout's allocator when it is not the paper's "+" mixer (3), whose closed form
+  // MixInverse() keeps the commanded usage metrics bit for bit as they were.
+  std::optional<model::Allocator> allocator_;
+  bool realised_ = false;  // actuation: rotors
+  std::int64_t n_limited_ = 0;
+  double unalloc_f_max_ = 0.0, unalloc_f2_ = 0.0;
+  Eigen::Vector3d unalloc_tau_max_ = Eigen::Vector3d::Zero(), unalloc_tau2_ = Eigen::Vector3d::Zero();
+  model::RotorVector peak_usage_, w2_max_;
   std::int64_t n_ = 0, n_ss_ = 0, n_sat_ = 0, n_nonpos_ = 0;
   double usage_max_ = 0.0, usage_min_ = 0.0;
   double sum_e2_ = 0.0, err_max_ = 0.0, f_min_ = 0.0, f_max_ = 0.0, f_max_ss_ = 0.0, sum_f2_ = 0.0;

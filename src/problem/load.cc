@@ -127,20 +127,138 @@ void ReadController(YamlReader& r, const YAML::Node& n, const std::string& path,
   if (r.Has(n, "gains")) ReadGains(r, n["gains"], path + ".gains", &c->dob_dsc);
 }
 
+void ReadRotor(YamlReader& r, const YAML::Node& n, const std::string& path, model::Rotor* rotor) {
+  if (!r.ExpectMap(n, path,
+                   {"position", "spin", "lift_coefficient", "drag_coefficient", "rotor_speed_min",
+                    "rotor_speed_max", "motor_time_constant"},
+                   {"position", "spin", "lift_coefficient", "drag_coefficient",
+                    "rotor_speed_max"})) {
+    return;
+  }
+  r.ReadVector<2>(n, path, "position", &rotor->position);
+  std::string spin;
+  if (r.ReadString(n, path, "spin", &spin)) {
+    if (spin == "cw") {
+      rotor->spin = 1;
+    } else if (spin == "ccw") {
+      rotor->spin = -1;
+    } else {
+      r.Error(n["spin"], path + ".spin",
+              "expected 'cw' or 'ccw' (seen from above), got '" + spin + "'");
+    }
+  }
+  r.ReadDouble(n, path, "lift_coefficient", &rotor->b);
+  r.ReadDouble(n, path, "drag_coefficient", &rotor->c);
+  r.ReadDouble(n, path, "rotor_speed_min", &rotor->w_min);
+  r.ReadDouble(n, path, "rotor_speed_max", &rotor->w_max);
+  r.ReadDouble(n, path, "motor_time_constant", &rotor->time_constant);
+}
+
 void ReadAirframe(YamlReader& r, const YAML::Node& n, const std::string& path,
                   model::Airframe* a) {
-  static constexpr std::initializer_list<const char*> kKeys = {
-      "mass", "inertia", "gravity", "arm_length", "lift_coefficient", "drag_coefficient",
-      "rotor_speed_max"};
-  if (!r.ExpectMap(n, path, kKeys, kKeys)) return;
+  // `layout: custom` takes a list of rotors instead of the preset's scalars.
+  bool custom = false;
+  if (n.IsMap() && r.Has(n, "layout")) {
+    std::string name;
+    if (r.ReadString(n, path, "layout", &name)) {
+      if (!model::ParseRotorLayout(name, &a->layout)) {
+        r.Error(n["layout"], path + ".layout",
+                "unknown layout '" + name +
+                    "'; valid choices are: quad_plus, quad_x, hexa_x, octa_x, custom");
+        return;
+      }
+      custom = a->layout == model::RotorLayout::kCustom;
+    } else {
+      return;
+    }
+  }
+  if (custom) {
+    if (!r.ExpectMap(n, path, {"mass", "inertia", "gravity", "layout", "rotors"},
+                     {"mass", "inertia", "gravity", "layout", "rotors"})) {
+      return;
+    }
+  } else {
+    static constexpr std::initializer_list<const char*> kRequired = {
+        "mass", "inertia", "gravity", "arm_length", "lift_coefficient", "drag_coefficient",
+        "rotor_speed_max"};
+    if (!r.ExpectMap(n, path,
+                     {"mass", "inertia", "gravity", "arm_length", "lift_coefficient",
+                      "drag_coefficient", "rotor_speed_max", "layout", "rotor_speed_min",
+                      "motor_time_constant"},
+                     kRequired)) {
+      return;
+    }
+  }
   bool ok = r.ReadDouble(n, path, "mass", &a->m);
   ok = r.ReadVector<3>(n, path, "inertia", &a->J) && ok;
   ok = r.ReadDouble(n, path, "gravity", &a->g) && ok;
-  ok = r.ReadDouble(n, path, "arm_length", &a->l) && ok;
-  ok = r.ReadDouble(n, path, "lift_coefficient", &a->b) && ok;
-  ok = r.ReadDouble(n, path, "drag_coefficient", &a->c) && ok;
-  ok = r.ReadDouble(n, path, "rotor_speed_max", &a->w_max) && ok;
+  if (custom) {
+    const YAML::Node list = n["rotors"];
+    if (!list.IsSequence() || list.size() == 0) {
+      r.Error(list, path + ".rotors", "expected a list of rotors");
+      return;
+    }
+    if (list.size() > static_cast<std::size_t>(model::kMaxRotors)) {
+      r.Error(list, path + ".rotors",
+              "expected at most " + std::to_string(model::kMaxRotors) + " rotors, got " +
+                  std::to_string(list.size()));
+      return;
+    }
+    const std::size_t before = r.errors().size();
+    a->custom_rotors.assign(list.size(), model::Rotor{});
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      ReadRotor(r, list[i], Index(path + ".rotors", i), &a->custom_rotors[i]);
+    }
+    ok = ok && r.errors().size() == before;
+  } else {
+    ok = r.ReadDouble(n, path, "arm_length", &a->l) && ok;
+    ok = r.ReadDouble(n, path, "lift_coefficient", &a->b) && ok;
+    ok = r.ReadDouble(n, path, "drag_coefficient", &a->c) && ok;
+    ok = r.ReadDouble(n, path, "rotor_speed_max", &a->w_max) && ok;
+    ok = (!r.Has(n, "rotor_speed_min") || r.ReadDouble(n, path, "rotor_speed_min", &a->w_min)) && ok;
+    ok = (!r.Has(n, "motor_time_constant") ||
+          r.ReadDouble(n, path, "motor_time_constant", &a->motor_time_constant)) &&
+         ok;
+  }
   if (ok) r.AddLocated(a->Validate(path + "."));
+}
+
+/// `actuation: ideal`, `actuation: rotors`, or `actuation: {model: rotors, delay: D}`.
+/// Returns false when it did not load.
+bool ReadActuation(YamlReader& r, const YAML::Node& n, model::Actuation* a) {
+  const std::string path = "actuation";
+  auto model_of = [&](const YAML::Node& node, const std::string& at) {
+    const std::string v = node.Scalar();
+    if (v == "ideal") {
+      a->model = model::ActuationModel::kIdeal;
+    } else if (v == "rotors") {
+      a->model = model::ActuationModel::kRotors;
+    } else {
+      r.Error(node, at, "expected 'ideal' or 'rotors', got '" + v + "'");
+      return false;
+    }
+    return true;
+  };
+  if (n.IsScalar()) return model_of(n, path);
+  if (!r.ExpectMap(n, path, {"model", "delay"}, {"model"})) return false;
+  if (!n["model"].IsScalar()) {
+    r.Error(n["model"], path + ".model", "expected 'ideal' or 'rotors'");
+    return false;
+  }
+  if (!model_of(n["model"], path + ".model")) return false;
+  if (r.Has(n, "delay")) {
+    if (!r.ReadDouble(n, path, "delay", &a->delay)) return false;
+    if (!(a->delay >= 0.0 && a->delay <= 1.0)) {
+      r.ErrorAt(path + ".delay", "expected a delay in [0, 1] s, got " + Num(a->delay));
+      return false;
+    }
+    if (a->delay > 0.0 && a->ideal()) {
+      r.ErrorAt(path + ".delay", "a command delay is part of the rotor chain: it needs "
+                                 "model: rotors (the ideal plant takes the command exactly)");
+      return false;
+    }
+  }
+  return true;
 }
 
 SimulationKnown ReadSimulation(YamlReader& r, const YAML::Node& n, const std::string& path,
@@ -604,9 +722,9 @@ Problem Load(const std::string& text, const std::string& file_name) {
   p.source_file = file_name;
   if (internal::ParseYaml(text, "a problem (see problems/)", &r, &root) &&
       r.ExpectMap(root, "",
-                  {"schema_version", "name", "description", "airframe", "controller",
-                   "simulation", "metrics", "output", "scenarios", "certify", "tuning",
-                   "uncertainty"},
+                  {"schema_version", "name", "description", "airframe", "actuation",
+                   "controller", "simulation", "metrics", "output", "scenarios", "certify",
+                   "tuning", "uncertainty"},
                   {"schema_version", "name", "airframe", "controller", "simulation", "metrics",
                    "scenarios"})) {
     long long version = 0;
@@ -624,6 +742,15 @@ Problem Load(const std::string& text, const std::string& file_name) {
     SimulationKnown sim_known;
     if (r.Has(root, "simulation")) {
       sim_known = ReadSimulation(r, root["simulation"], "simulation", &p.simulation);
+    }
+    if (r.Has(root, "actuation") && ReadActuation(r, root["actuation"], &p.airframe.actuation) &&
+        p.airframe.actuation.delay > 0.0 && sim_known.loop &&
+        p.simulation.loop != sim::LoopType::kSampled) {
+      // In the continuous loop the command is a function of the state at every instant: a
+      // delay would make the loop a delay differential equation, which these integrators do
+      // not solve.
+      r.ErrorAt("actuation.delay", "a command delay needs the sampled loop (simulation.loop: "
+                                   "sampled), where a command is held over a period");
     }
     if (r.Has(root, "metrics")) {
       const YAML::Node m = root["metrics"];

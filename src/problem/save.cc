@@ -180,9 +180,31 @@ std::string SaveProblemString(const Problem& p) {
   o << "name: " << Quote(p.name) << "\n";
   o << "description: " << Quote(p.description) << "\n";
   o << "airframe:\n  mass: " << Num(a.m) << "\n  inertia: " << Vec(a.J)
-    << "\n  gravity: " << Num(a.g) << "\n  arm_length: " << Num(a.l)
-    << "\n  lift_coefficient: " << Num(a.b) << "\n  drag_coefficient: " << Num(a.c)
-    << "\n  rotor_speed_max: " << Num(a.w_max) << "\n";
+    << "\n  gravity: " << Num(a.g) << "\n";
+  // The rotor keys beyond the paper's are written only when they differ from their defaults,
+  // so that a problem of the paper's plant saves to the same bytes as before they existed.
+  if (a.layout == model::RotorLayout::kCustom) {
+    o << "  layout: custom\n  rotors:\n";
+    for (const model::Rotor& r : a.custom_rotors) {
+      o << "    - position: [" << Num(r.position.x()) << ", " << Num(r.position.y())
+        << "]\n      spin: " << (r.spin > 0 ? "cw" : "ccw")
+        << "\n      lift_coefficient: " << Num(r.b) << "\n      drag_coefficient: " << Num(r.c)
+        << "\n      rotor_speed_min: " << Num(r.w_min) << "\n      rotor_speed_max: "
+        << Num(r.w_max) << "\n      motor_time_constant: " << Num(r.time_constant) << "\n";
+    }
+  } else {
+    o << "  arm_length: " << Num(a.l) << "\n  lift_coefficient: " << Num(a.b)
+      << "\n  drag_coefficient: " << Num(a.c) << "\n  rotor_speed_max: " << Num(a.w_max) << "\n";
+    if (a.layout != model::RotorLayout::kQuadPlus) o << "  layout: " << model::ToString(a.layout) << "\n";
+    if (a.w_min != 0.0) o << "  rotor_speed_min: " << Num(a.w_min) << "\n";
+    if (a.motor_time_constant != 0.0) {
+      o << "  motor_time_constant: " << Num(a.motor_time_constant) << "\n";
+    }
+  }
+  if (!a.actuation.ideal()) {
+    o << "actuation:\n  model: " << model::ToString(a.actuation.model)
+      << "\n  delay: " << Num(a.actuation.delay) << "\n";
+  }
   WriteController(o, p.controller);
   o << "simulation:\n  duration: " << Num(s.duration) << "\n  loop: " << sim::ToString(s.loop)
     << "\n  integrator: " << sim::ToString(s.integrator) << "\n  step: " << Num(s.step)

@@ -39,6 +39,18 @@ ordered_json MetricsObject(const ScenarioMetrics& r) {
   j["thrust_nonpositive_fraction"] = Num(m.thrust_nonpositive_fraction);
   j["rotor_usage_max"] = Num(m.rotor_usage_max);
   j["rotor_usage_min"] = Num(m.rotor_usage_min);
+  if (m.actuation.present) {
+    ordered_json a;
+    a["unallocated_thrust_max"] = Num(m.actuation.unallocated_thrust_max);
+    a["unallocated_thrust_rms"] = Num(m.actuation.unallocated_thrust_rms);
+    a["unallocated_torque_max"] = Vec(m.actuation.unallocated_torque_max);
+    a["unallocated_torque_rms"] = Vec(m.actuation.unallocated_torque_rms);
+    a["limited_fraction"] = Num(m.actuation.limited_fraction);
+    ordered_json peak = ordered_json::array();
+    for (double v : m.actuation.rotor_peak_usage) peak.push_back(Num(v));
+    a["rotor_peak_usage"] = peak;
+    j["actuation"] = a;
+  }
   j["samples"] = m.samples;
   j["steady_samples"] = m.steady_samples;
   j["integrator_steps"] = r.steps;

@@ -725,11 +725,28 @@ struct Builder {
     t.rows.push_back({C("inertia Jxx, Jyy, Jzz"),
                       C(Fmt(a.J[0]) + ", " + Fmt(a.J[1]) + ", " + Fmt(a.J[2]) + " kg m^2")});
     t.rows.push_back({C("gravity g"), C(Fmt(a.g) + " m/s^2")});
-    t.rows.push_back({C("arm length l"), C(Fmt(a.l) + " m")});
-    t.rows.push_back({C("lift coefficient b"), C(Fmt(a.b) + " N s^2")});
-    t.rows.push_back({C("drag coefficient c"), C(Fmt(a.c) + " N m s^2")});
-    t.rows.push_back({C("rotor speed limit w_max"), C(Fmt(a.w_max) + " rad/s")});
-    t.rows.push_back({C("hover thrust m g / max thrust 4 b w_max^2"),
+    if (a.layout != model::RotorLayout::kCustom) {
+      t.rows.push_back({C("arm length l"), C(Fmt(a.l) + " m")});
+      t.rows.push_back({C("lift coefficient b"), C(Fmt(a.b) + " N s^2")});
+      t.rows.push_back({C("drag coefficient c"), C(Fmt(a.c) + " N m s^2")});
+      t.rows.push_back({C("rotor speed limit w_max"), C(Fmt(a.w_max) + " rad/s")});
+    }
+    // The rows of the rotor chain appear only when they differ from the paper's plant.
+    if (a.layout != model::RotorLayout::kQuadPlus) {
+      t.rows.push_back({C("rotor layout"), C(std::string(model::ToString(a.layout)) + ", " +
+                                             std::to_string(a.Rotors().size()) + " rotors")});
+    }
+    if (a.w_min != 0.0) t.rows.push_back({C("idle rotor speed w_min"), C(Fmt(a.w_min) + " rad/s")});
+    if (a.motor_time_constant != 0.0) {
+      t.rows.push_back({C("motor time constant"), C(Fmt(a.motor_time_constant) + " s")});
+    }
+    if (!a.actuation.ideal()) {
+      t.rows.push_back({C("actuation"), C("rotors: allocated, desaturated" +
+                                          std::string(a.actuation.delay > 0.0 ? ", delayed by " + Fmt(a.actuation.delay) + " s" : "") +
+                                          " (docs/actuation.md)")});
+    }
+    t.rows.push_back({C(a.layout == model::RotorLayout::kQuadPlus ? "hover thrust m g / max thrust 4 b w_max^2"
+                                                                  : "hover thrust m g / max thrust sum b w_max^2"),
                       C(Fmt(a.HoverThrust()) + " N / " + Fmt(a.MaxThrust()) + " N (thrust-to-weight " +
                         Fmt(a.MaxThrust() / a.HoverThrust(), 3) + ")")});
     s.AddTable(std::move(t));
@@ -2016,13 +2033,16 @@ struct Builder {
       AddFigure(s, f);
     }
     {  // Rotor speeds against their limits.
-      FigureSpec f = spec("rotor_speeds", "Squared rotor speeds", 2, 2, 1000, 640);
-      for (int r = 1; r <= 4; ++r) {
+      const std::vector<model::Rotor> rotors = p ? p->airframe.Rotors() : std::vector<model::Rotor>(4, model::Rotor{});
+      const int n_rotors = static_cast<int>(rotors.size());
+      FigureSpec f = spec("rotor_speeds", "Squared rotor speeds", (n_rotors + 1) / 2, 2, 1000, 320 * ((n_rotors + 1) / 2));
+      for (int r = 1; r <= n_rotors; ++r) {
         const std::string c = "w" + std::to_string(r) + "_sq";
         Panel pr = AxisPanel(g, "rotor " + std::to_string(r), "w_" + std::to_string(r) + "^2 [rad^2/s^2]", c);
         if (p) {
-          pr.series.push_back(HLine(tmin, tmax, p->airframe.w_max * p->airframe.w_max, "w_max^2"));
-          pr.series.push_back(HLine(tmin, tmax, 0.0, "0"));
+          const model::Rotor& ro = rotors[static_cast<std::size_t>(r - 1)];
+          pr.series.push_back(HLine(tmin, tmax, ro.w_max * ro.w_max, "w_max^2"));
+          pr.series.push_back(HLine(tmin, tmax, ro.w_min * ro.w_min, ro.w_min > 0.0 ? "w_min^2" : "0"));
         }
         f.panels.push_back(pr);
       }

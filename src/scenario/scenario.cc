@@ -9,6 +9,11 @@ model::Airframe PlantAirframe(const model::Airframe& model, const Scenario& scen
   plant.b = model.b * scenario.lift_scale;
   plant.c = model.c * scenario.drag_scale;
   plant.w_max = model.w_max * scenario.rotor_speed_scale;
+  for (model::Rotor& r : plant.custom_rotors) {
+    r.b *= scenario.lift_scale;
+    r.c *= scenario.drag_scale;
+    r.w_max *= scenario.rotor_speed_scale;
+  }
   return plant;
 }
 

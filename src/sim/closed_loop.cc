@@ -1,5 +1,8 @@
 #include "sim/closed_loop.h"
 
+#include <algorithm>
+#include <cmath>
+
 namespace quadtune::sim {
 
 model::RigidState PlantPart(const State& x) {
@@ -22,13 +25,32 @@ ClosedLoop::ClosedLoop(const model::Airframe& airframe, const control::Controlle
                        const scenario::Scenario& scenario)
     : plant_(scenario::PlantAirframe(airframe, scenario)),
       controller_(controller),
-      scenario_(scenario) {}
+      scenario_(scenario) {
+  if (!plant_.actuation.ideal()) {
+    allocator_.emplace(plant_.Rotors());
+    for (const model::Rotor& r : allocator_->rotors()) {
+      if (r.time_constant > 0.0) lag_states_ = allocator_->size();
+    }
+  }
+}
 
 State ClosedLoop::InitialState() const {
   State x(size());
   SetPlantPart(scenario_.initial, &x);
   const scenario::ReferenceSample r = scenario_.reference.Sample(0.0);
-  x.tail(controller_.state_size()) = controller_.InitialState(0.0, scenario_.initial, r);
+  x.segment(kPlantStates, controller_.state_size()) =
+      controller_.InitialState(0.0, scenario_.initial, r);
+  if (lag_states_ > 0) {
+    // The motors start at the speeds the first command asks for (a vehicle at rest on its
+    // trajectory, not spinning up from zero).
+    x.tail(lag_states_).setZero();
+    control::ControlOutput u;
+    control::ControllerState z_dot(controller_.state_size());
+    EvaluateController(ExogenousAt(0.0), x, NoiseSample{}, &u, &z_dot, nullptr);
+    const model::Allocation a =
+        allocator_->Allocate(Eigen::Vector4d(u.F, u.tau[0], u.tau[1], u.tau[2]));
+    x.tail(lag_states_) = a.w_squared.cwiseSqrt();
+  }
   return x;
 }
 
@@ -57,7 +79,7 @@ void ClosedLoop::EvaluateController(const Exogenous& e, const State& x, const No
   if (sample != nullptr) sample->x = y;
   y.q += n.q;
   y.q_dot += n.q_dot;
-  const control::ControllerState z = x.tail(nz);
+  const control::ControllerState z = x.segment(kPlantStates, nz);
   controller_.Evaluate(e.t, y, measured_trig, e.r, z, u, z_dot,
                        sample != nullptr ? &sample->s : nullptr);
   if (sample != nullptr) {
@@ -74,11 +96,56 @@ void ClosedLoop::PlantDerivative(const Exogenous& e, const State& x,
   PlantDerivative(e, x, model::AngleTrig::Of(x.segment<3>(6)), u, x_dot);
 }
 
+Eigen::Vector4d ClosedLoop::Actuate(const State& x, const control::ControlOutput& u,
+                                    State* x_dot, Sample* sample) const {
+  const model::Allocator& alloc = *allocator_;
+  // (A2)-(A5): the rotor speeds the command asks for, within the limits.
+  const model::Allocation a = alloc.Allocate(Eigen::Vector4d(u.F, u.tau[0], u.tau[1], u.tau[2]));
+  model::RotorVector w2 = a.w_squared;
+  if (lag_states_ > 0) {
+    const int off = rotor_offset();
+    for (int i = 0; i < alloc.size(); ++i) {
+      const double T = alloc.rotors()[static_cast<std::size_t>(i)].time_constant;
+      const double w = x[off + i];
+      if (T > 0.0) {
+        // (A6) on the speed; the thrust follows the actual speed, kept within the limits.
+        if (x_dot != nullptr) (*x_dot)[off + i] = model::MotorLagDerivative(w, std::sqrt(w2[i]), T);
+        w2[i] = std::clamp(w * w, alloc.lower()[i], alloc.upper()[i]);
+      } else if (x_dot != nullptr) {
+        (*x_dot)[off + i] = 0.0;  // a rotor without lag follows its command at once
+      }
+    }
+  }
+  const Eigen::Vector4d wrench = alloc.Realise(w2);
+  if (sample != nullptr) {
+    sample->realised.F = wrench[0];
+    sample->realised.tau = wrench.tail<3>();
+    sample->rotor_w2 = w2;
+    sample->allocation_limited = a.limited;
+  }
+  return wrench;
+}
+
+void ClosedLoop::FillRealised(const State& x, const control::ControlOutput& applied,
+                              Sample* sample) const {
+  if (!allocator_) {
+    sample->realised = applied;
+    return;
+  }
+  Actuate(x, applied, nullptr, sample);
+}
+
 void ClosedLoop::PlantDerivative(const Exogenous& e, const State& x, const model::AngleTrig& trig,
                                  const control::ControlOutput& u, State* x_dot) const {
   const model::RigidState s = PlantPart(x);
   Eigen::Vector3d p_ddot, q_ddot;
-  model::PlantAccelerations(plant_, s, trig, u.F, u.tau, e.d, e.tau_d, &p_ddot, &q_ddot);
+  if (!allocator_) {
+    model::PlantAccelerations(plant_, s, trig, u.F, u.tau, e.d, e.tau_d, &p_ddot, &q_ddot);
+  } else {
+    const Eigen::Vector4d wrench = Actuate(x, u, x_dot, nullptr);
+    model::PlantAccelerations(plant_, s, trig, wrench[0], wrench.tail<3>(), e.d, e.tau_d,
+                              &p_ddot, &q_ddot);
+  }
   x_dot->segment<3>(0) = s.p_dot;
   x_dot->segment<3>(3) = p_ddot;
   x_dot->segment<3>(6) = s.q_dot;
@@ -100,7 +167,8 @@ void ClosedLoop::Derivative(const Exogenous& e, const State& x, const NoiseSampl
     EvaluateController(e, x, n, model::AngleTrig::Of(q + n.q), &u, &z_dot, sample);
   }
   PlantDerivative(e, x, trig, u, x_dot);
-  x_dot->tail(nz) = z_dot;
+  x_dot->segment(kPlantStates, nz) = z_dot;
+  if (sample != nullptr) FillRealised(x, u, sample);
 }
 
 }  // namespace quadtune::sim

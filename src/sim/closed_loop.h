@@ -1,18 +1,23 @@
 // ClosedLoop: plant (1)-(2) + controller + scenario as one ODE x' = f(t, x). For DOB-DSC the
-// state has 23 numbers: p, p', q, q' (12) followed by the controller's internal state (11).
+// state has 23 numbers: p, p', q, q' (12) followed by the controller's internal state (11);
+// with `actuation: rotors` and a motor lag, the n rotor speeds follow (docs/actuation.md).
 #pragma once
+
+#include <optional>
 
 #include <Eigen/Core>
 
 #include "control/controller.h"
 #include "model/airframe.h"
 #include "model/plant.h"
+#include "model/rotors.h"
 #include "scenario/scenario.h"
 
 namespace quadtune::sim {
 
 inline constexpr int kPlantStates = 12;
-inline constexpr int kMaxStates = kPlantStates + control::kMaxControllerStates;
+inline constexpr int kMaxStates =
+    kPlantStates + control::kMaxControllerStates + model::kMaxRotors;
 using State = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxStates, 1>;
 
 /// Measurement noise held over one sample: added to the measured q and q'.
@@ -26,6 +31,11 @@ struct Sample {
   double t = 0.0;                 ///< [s]
   model::RigidState x;            ///< True plant state.
   control::ControlOutput u;       ///< Commanded F [N], tau [N m].
+  /// What acts on the plant: u for the ideal plant; B w^2 of the rotors' actual speeds with
+  /// `actuation: rotors`. In the sampled loop, what acts at t (a delayed command).
+  control::ControlOutput realised;
+  model::RotorVector rotor_w2;    ///< Actual squared rotor speeds (empty for the ideal plant).
+  bool allocation_limited = false;  ///< The allocator held some rotor at a limit.
   control::ControlSignals s;      ///< Estimates and desired angles.
   Eigen::Vector3d d = Eigen::Vector3d::Zero();      ///< True d(t) [m/s^2].
   Eigen::Vector3d tau_d = Eigen::Vector3d::Zero();  ///< True tau_d(t) [rad/s^2].
@@ -51,7 +61,13 @@ class ClosedLoop {
   ClosedLoop(const model::Airframe& airframe, const control::Controller& controller,
              const scenario::Scenario& scenario);
 
-  [[nodiscard]] int size() const { return kPlantStates + controller_.state_size(); }
+  [[nodiscard]] int size() const { return kPlantStates + controller_.state_size() + lag_states_; }
+  /// Index of the first rotor speed in the state (== size() without a motor lag).
+  [[nodiscard]] int rotor_offset() const { return kPlantStates + controller_.state_size(); }
+  /// The allocator of `actuation: rotors`; null for the ideal plant.
+  [[nodiscard]] const model::Allocator* allocator() const {
+    return allocator_ ? &*allocator_ : nullptr;
+  }
   [[nodiscard]] State InitialState() const;
 
   /// Reference and disturbances at t.
@@ -76,7 +92,11 @@ class ClosedLoop {
   void EvaluateController(const Exogenous& e, const State& x, const NoiseSample& n,
                           const model::AngleTrig& measured_trig, control::ControlOutput* u,
                           control::ControllerState* z_dot, Sample* sample) const;
-  /// Plant alone with the command held: the first 12 entries of x' (sampled loop).
+  /// Fills sample->realised, rotor_w2 and allocation_limited for `applied` acting at state x.
+  void FillRealised(const State& x, const control::ControlOutput& applied, Sample* sample) const;
+
+  /// Plant alone with the command held: the first 12 entries of x' and the rotor speeds'
+  /// derivatives (sampled loop); the controller's entries are left as they are.
   void PlantDerivative(const Exogenous& e, const State& x, const control::ControlOutput& u,
                        State* x_dot) const;
   /// Same, with the sines and cosines of the true angles given.
@@ -92,9 +112,16 @@ class ClosedLoop {
   [[nodiscard]] const scenario::Scenario& scenario() const { return scenario_; }
 
  private:
+  /// [F, tau] acting on the plant for command u at state x (the rotors' B w^2), with the rotor
+  /// speeds' derivatives written to x_dot when not null.
+  Eigen::Vector4d Actuate(const State& x, const control::ControlOutput& u, State* x_dot,
+                          Sample* sample) const;
+
   model::Airframe plant_;
   const control::Controller& controller_;
   const scenario::Scenario& scenario_;
+  std::optional<model::Allocator> allocator_;  // actuation: rotors
+  int lag_states_ = 0;                         // n when some rotor has a time constant
 };
 
 }  // namespace quadtune::sim

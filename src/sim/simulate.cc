@@ -430,6 +430,7 @@ SimulationResult ContinuousDopri5(const ClosedLoop& loop, const SimulationOption
         // A sample needs the controller only (command, signals), not the plant's derivative.
         loop.EvaluateController(loop.ExogenousAt(tk), scratch, noise, &u_sample, &z_dot_sample,
                                 &sample);
+        loop.FillRealised(scratch, u_sample, &sample);
         ++res.rhs_evaluations;
         obs->OnSample(next_k++, sample);
       }
@@ -462,6 +463,39 @@ SimulationResult ContinuousDopri5(const ClosedLoop& loop, const SimulationOption
 }
 
 
+/// The command acting in each control period when the rotor chain delays commands by D
+/// (actuation.delay): with D = m Tc + delta, 0 <= delta < Tc, period k runs command k - m - 1
+/// over [t_k, t_k + delta) and command k - m over [t_k + delta, t_k + Tc). Before a command
+/// exists the first one acts (the vehicle holds the command it started with).
+class DelayLine {
+ public:
+  DelayLine(double delay, double Tc) {
+    m_ = static_cast<std::int64_t>(std::floor(delay / Tc + 1e-9));
+    delta_ = delay - static_cast<double>(m_) * Tc;
+    if (delta_ < 1e-9 * Tc) delta_ = 0.0;  // a whole number of periods, up to rounding
+    // Period k pushes command k and reads k - m - 1 and k - m: the last m + 2 commands. One
+    // allocation here, none per period.
+    ring_.resize(static_cast<std::size_t>(m_ + 2));
+  }
+  void Push(const control::ControlOutput& u) {
+    ring_[static_cast<std::size_t>(count_ % Size())] = u;
+    ++count_;
+  }
+  /// Command number j, clamped to the first; j must be one of the last m + 2 pushed.
+  [[nodiscard]] const control::ControlOutput& At(std::int64_t j) const {
+    return ring_[static_cast<std::size_t>(std::max<std::int64_t>(j, 0) % Size())];
+  }
+  [[nodiscard]] std::int64_t whole_periods() const { return m_; }
+  [[nodiscard]] double delta() const { return delta_; }
+
+ private:
+  [[nodiscard]] std::int64_t Size() const { return static_cast<std::int64_t>(ring_.size()); }
+  std::int64_t m_ = 0;
+  double delta_ = 0.0;
+  std::int64_t count_ = 0;
+  std::vector<control::ControlOutput> ring_;
+};
+
 SimulationResult Sampled(const ClosedLoop& loop, const SimulationOptions& o,
                          SampleObserver* obs) {
   SimulationResult res;
@@ -481,7 +515,45 @@ SimulationResult Sampled(const ClosedLoop& loop, const SimulationOptions& o,
       std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(Tc / o.step - 1e-9)));
   const double hs = Tc / static_cast<double>(substeps);
   double h = o.step;
-  auto plant = [&](double t, const State& xx, State* dx) { loop.PlantDerivative(t, xx, u, dx); };
+  const double delay = loop.plant_airframe().actuation.delay;
+  DelayLine line(delay, Tc);
+  control::ControlOutput applied;  // the command acting on the rotors now
+  auto plant = [&](double t, const State& xx, State* dx) {
+    loop.PlantDerivative(t, xx, applied, dx);
+  };
+  // Integrates the plant over [ta, tb] with `applied` held: RK4 substeps of at most `step`
+  // (exactly `substeps` of hs when the piece is the whole period), or Dormand-Prince.
+  auto integrate = [&](double ta, double tb, std::int64_t pieces, double hp) -> Verdict {
+    if (o.integrator == IntegratorType::kRk4) {
+      for (std::int64_t i = 0; i < pieces; ++i) {
+        const double ti = ta + static_cast<double>(i) * hp;
+        if (res.steps >= o.max_steps) {
+          return {SimulationStatus::kMaxSteps, Fmt("step budget exhausted at t = %.6g s", ti), ti};
+        }
+        plant(ti, x, &k1);
+        y = x + (0.5 * hp) * k1;
+        plant(ti + 0.5 * hp, y, &k2);
+        y = x + (0.5 * hp) * k2;
+        plant(ti + 0.5 * hp, y, &k3);
+        y = x + hp * k3;
+        plant(ti + hp, y, &k4);
+        x += (hp / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+        res.rhs_evaluations += 4;
+        ++res.steps;
+      }
+      return {};
+    }
+    plant(ta, x, &f0);
+    ++res.rhs_evaluations;
+    auto on_step = [&](DenseStep& dense, const State& x_new) {
+      const double t_new = dense.t0 + dense.h;
+      return CheckState(t_new, x_new, loop.scenario().reference.Sample(t_new).p, limits);
+    };
+    return Dopri5(plant, ta, tb, &x, &f0, &h, o, &res, on_step);
+  };
+  auto pieces_of = [&](double span) {
+    return std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(span / o.step - 1e-9)));
+  };
   for (std::int64_t k = 0; k < periods; ++k) {
     const double t = static_cast<double>(k) * Tc;
     const Exogenous e_k = loop.ExogenousAt(t);
@@ -493,43 +565,39 @@ SimulationResult Sampled(const ClosedLoop& loop, const SimulationOptions& o,
     const NoiseSample noise = noisy ? NoiseAt(loop.scenario().noise, k) : NoiseSample{};
     const bool record = obs != nullptr && k % per_sample == 0;
     loop.EvaluateController(e_k, x, noise, &u, &z_dot, record ? &sample : nullptr);
-    if (record) obs->OnSample(k / per_sample, sample);
-    // The plant's controller entries have zero derivative inside a period.
-    if (o.integrator == IntegratorType::kRk4) {
-      for (std::int64_t i = 0; i < substeps; ++i) {
-        const double ti = t + static_cast<double>(i) * hs;
-        if (res.steps >= o.max_steps) {
-          Finish({SimulationStatus::kMaxSteps, Fmt("step budget exhausted at t = %.6g s", ti), ti},
-                 ti, &res);
-          return res;
-        }
-        plant(ti, x, &k1);
-        y = x + (0.5 * hs) * k1;
-        plant(ti + 0.5 * hs, y, &k2);
-        y = x + (0.5 * hs) * k2;
-        plant(ti + 0.5 * hs, y, &k3);
-        y = x + hs * k3;
-        plant(ti + hs, y, &k4);
-        x += (hs / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-        res.rhs_evaluations += 4;
-        ++res.steps;
-      }
+    Verdict v;
+    if (delay == 0.0) {
+      applied = u;
+      if (record) loop.FillRealised(x, applied, &sample);
+      if (record) obs->OnSample(k / per_sample, sample);
+      // The plant's controller entries have zero derivative inside a period.
+      v = integrate(t, t + Tc, substeps, hs);
     } else {
-      plant(t, x, &f0);
-      ++res.rhs_evaluations;
-      auto on_step = [&](DenseStep& dense, const State& x_new) {
-        const double t_new = dense.t0 + dense.h;
-        return CheckState(t_new, x_new, loop.scenario().reference.Sample(t_new).p, limits);
-      };
-      Verdict v = Dopri5(plant, t, t + Tc, &x, &f0, &h, o, &res, on_step);
-      if (v.stop()) {
-        Finish(v, v.t, &res);
-        return res;
+      line.Push(u);
+      const std::int64_t j = k - line.whole_periods();
+      const double delta = line.delta();
+      applied = line.At(delta > 0.0 ? j - 1 : j);
+      if (record) loop.FillRealised(x, applied, &sample);
+      if (record) obs->OnSample(k / per_sample, sample);
+      if (delta > 0.0) {
+        v = integrate(t, t + delta, pieces_of(delta), delta / static_cast<double>(pieces_of(delta)));
+        if (!v.stop()) {
+          applied = line.At(j);
+          const double rest = Tc - delta;
+          v = integrate(t + delta, t + Tc, pieces_of(rest),
+                        rest / static_cast<double>(pieces_of(rest)));
+        }
+      } else {
+        v = integrate(t, t + Tc, substeps, hs);
       }
+    }
+    if (v.stop()) {
+      Finish(v, v.t, &res);
+      return res;
     }
     // The controller's internal state advances once per period (forward Euler, as an
     // autopilot's discrete update would).
-    x.tail(nz) += Tc * z_dot;
+    x.segment(kPlantStates, nz) += Tc * z_dot;
   }
   const double t_end = static_cast<double>(periods) * Tc;
   const Exogenous e_end = loop.ExogenousAt(t_end);
@@ -537,6 +605,14 @@ SimulationResult Sampled(const ClosedLoop& loop, const SimulationOptions& o,
   if (!v.stop() && obs != nullptr && periods % per_sample == 0) {
     const NoiseSample noise = noisy ? NoiseAt(loop.scenario().noise, periods) : NoiseSample{};
     loop.EvaluateController(e_end, x, noise, &u, &z_dot, &sample);
+    if (delay == 0.0) {
+      applied = u;
+    } else {
+      line.Push(u);
+      const std::int64_t j = periods - line.whole_periods();
+      applied = line.At(line.delta() > 0.0 ? j - 1 : j);
+    }
+    loop.FillRealised(x, applied, &sample);
     obs->OnSample(periods / per_sample, sample);
   }
   Finish(v, t_end, &res);
@@ -548,6 +624,8 @@ SimulationResult Sampled(const ClosedLoop& loop, const SimulationOptions& o,
 SimulationResult Simulate(const ClosedLoop& loop, const SimulationOptions& options,
                           SampleObserver* observer) {
   QUADTUNE_DEMAND(options.Validate().empty());
+  // A delay needs the zero-order hold (the problem loader refuses it in the continuous loop).
+  QUADTUNE_DEMAND(loop.plant_airframe().actuation.delay == 0.0 || options.loop == LoopType::kSampled);
   if (options.loop == LoopType::kSampled) return Sampled(loop, options, observer);
   if (options.integrator == IntegratorType::kRk4) return ContinuousRk4(loop, options, observer);
   return ContinuousDopri5(loop, options, observer);

@@ -37,8 +37,12 @@ class ObserverList final : public SampleObserver {
   std::vector<SampleObserver*> observers_;
 };
 
-/// Header of trace.csv; the names carry their units.
+/// Header of trace.csv for the paper's airframe ("+" layout, ideal plant); the names carry
+/// their units.
 [[nodiscard]] std::vector<std::string> TraceColumns();
+/// Header of trace.csv for `airframe`: w1_sq .. wn_sq for its n rotors, and with
+/// `actuation: rotors` the realised F_real_N, tau*_real_Nm, w*_sq_flown, allocation_limited.
+[[nodiscard]] std::vector<std::string> TraceColumns(const model::Airframe& airframe);
 
 /// Writes the CSV (header + one row per sample); `airframe` gives the rotor speeds.
 void WriteTraceCsv(const std::vector<Sample>& samples, const model::Airframe& airframe,

@@ -23,3 +23,9 @@ if(TARGET quadtune)
   target_compile_definitions(integration_tuning_cli_test PRIVATE QUADTUNE_TEST_BIN="$<TARGET_FILE:quadtune>"
     QUADTUNE_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+# The ideal plant's bytes are locked (tests/data/golden/ideal): the rotor chain must not move them.
+if(TARGET quadtune)
+  add_test(NAME integration.ideal_plant_golden
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ideal_plant_golden.sh $<TARGET_FILE:quadtune> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(integration.ideal_plant_golden PROPERTIES LABELS integration TIMEOUT 300)
+endif()
