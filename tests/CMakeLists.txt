@@ -3,6 +3,14 @@ if(QUADTUNE_FUZZ)
   add_subdirectory(fuzz)
   return()
 endif()
+if(QUADTUNE_SANITIZE)
+  # The asan preset builds src/ at -O1 (the code under test, and what the integration tests run
+  # as the quadtune binary) and the test code at -Og: half the compile time of -O1 for test files,
+  # which only drive the library. gcc 12 at -Og reports maybe-uninitialized where the
+  # optimiser cannot follow Eigen and gtest's control flow; the ci preset (-O2) keeps that
+  # warning fatal for every file.
+  add_compile_options(-Og -Wno-maybe-uninitialized)
+endif()
 add_subdirectory(test_utils)
 foreach(dir common model scenario control rbsmc sim cost certify tune assure problem report app cli integration paper fuzz)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)

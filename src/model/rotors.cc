@@ -120,15 +120,30 @@ Allocation Allocator::Allocate(const Eigen::Vector4d& u) const {
       if (slope > 0.0) alpha = std::min(alpha, (hi_[j] / f_[j] - lo_[i] / f_[i]) / slope);
     }
   }
+  // (A4) thrust is never raised above the command to make room for roll and pitch (a rotor
+  // at its lower limit scales roll and pitch down instead): raising it feeds a saturated
+  // controller's torque demand back into thrust (PX4 does the same with airmode off). The
+  // command is first brought into the thrust range at zero torque, [k_lo(0), k_hi(0)].
+  double k_lo0 = -std::numeric_limits<double>::infinity();
+  double k_hi0 = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < n; ++i) {
+    k_lo0 = std::max(k_lo0, lo_[i] / f_[i]);
+    k_hi0 = std::min(k_hi0, hi_[i] / f_[i]);
+  }
+  const double F = std::clamp(u[0], k_lo0, k_hi0);
+  // k_lo(alpha) <= F: for every rotor with a_i < 0, alpha <= (F f_i - lo_i) / (-a_i).
+  for (int i = 0; i < n; ++i) {
+    if (a[i] < 0.0) alpha = std::min(alpha, (F * f_[i] - lo_[i]) / -a[i]);
+  }
   alpha = std::max(alpha, 0.0);
-  // (A4) thrust: the nearest flyable k to F at that alpha.
+  // Then the thrust: F, lowered if the rotors at their upper limit need it.
   double k_lo = -std::numeric_limits<double>::infinity();
   double k_hi = std::numeric_limits<double>::infinity();
   for (int i = 0; i < n; ++i) {
     k_lo = std::max(k_lo, (lo_[i] - alpha * a[i]) / f_[i]);
     k_hi = std::min(k_hi, (hi_[i] - alpha * a[i]) / f_[i]);
   }
-  const double k = k_lo <= k_hi ? std::clamp(u[0], k_lo, k_hi) : 0.5 * (k_lo + k_hi);
+  const double k = std::max(std::min(F, k_hi), k_lo);
   RotorVector w0 = alpha * a + k * f_;
   // (A5) yaw last, with what is left.
   const RotorVector y = P_.col(3) * u[3];

@@ -11,7 +11,7 @@
 //
 // Allocation (`actuation: rotors`): w^2 = P [F, tau] with P = B' (B B')^-1 (minimum norm, (A2)),
 // then desaturation into [w_min^2, w_max^2] in the priority roll and pitch torque first, then
-// thrust, then yaw (A3)-(A5).
+// thrust (lowered only), then yaw (A3)-(A5).
 #pragma once
 
 #include <string>
@@ -90,9 +90,12 @@ class Allocator {
   [[nodiscard]] RotorVector Unconstrained(const Eigen::Vector4d& u) const { return P_ * u; }
 
   /// Desaturated allocation (A3)-(A5). u = [F, tau_x, tau_y, tau_z].
+  ///   0. F is clamped to the thrusts the rotors give at zero torque;
   ///   1. roll and pitch: a = P [0, tau_x, tau_y, 0]; alpha in [0, 1] the largest for which some
-  ///      thrust k keeps alpha a + k f within the limits, f = P e_F (the collective direction);
-  ///   2. thrust: k = F clamped to the interval of such k at alpha (the nearest flyable thrust);
+  ///      thrust k <= F keeps alpha a + k f within the limits, f = P e_F (the collective
+  ///      direction): thrust may be lowered to keep roll and pitch, never raised (PX4's
+  ///      allocation with airmode off);
+  ///   2. thrust: k = F, lowered to the largest such k at alpha;
   ///   3. yaw: y = P [0, 0, 0, tau_z]; beta in [0, 1] the largest keeping alpha a + k f + beta y
   ///      within the limits (yaw never moves thrust or roll and pitch).
   /// B w^2 = [k, alpha tau_x, alpha tau_y, beta tau_z] up to rounding: nothing saturates means

@@ -173,6 +173,17 @@ void ReadAirframe(YamlReader& r, const YAML::Node& n, const std::string& path,
     }
   }
   if (custom) {
+    bool preset_key = false;
+    for (const char* key : {"arm_length", "lift_coefficient", "drag_coefficient", "rotor_speed_max",
+                            "rotor_speed_min", "motor_time_constant"}) {
+      if (r.Has(n, key)) {
+        r.Error(n[key], path + "." + key,
+                std::string("layout: custom takes this value per rotor, in airframe.rotors[i].") +
+                    (std::string(key) == "arm_length" ? "position" : key));
+        preset_key = true;
+      }
+    }
+    if (preset_key) return;
     if (!r.ExpectMap(n, path, {"mass", "inertia", "gravity", "layout", "rotors"},
                      {"mass", "inertia", "gravity", "layout", "rotors"})) {
       return;

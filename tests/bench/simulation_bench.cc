@@ -74,6 +74,37 @@ BENCHMARK(BM_PaperRk4)
     ->Arg(300)
     ->Unit(benchmark::kMillisecond);
 
+/// The rotor chain's cost (docs/actuation.md) against the paper's ideal plant, RK4 at 1 ms over
+/// 60 s: arg 0 ideal, 1 rotors ("+" layout, allocation and desaturation), 2 rotors with a 20 ms
+/// motor lag (four more states). w_max is raised to 3000 rad/s so that the paper's commands stay
+/// below the upper limit and the run completes (the lower limit still clips: the paper's gains
+/// ask for negative w^2 on most samples).
+void BM_PaperActuation(benchmark::State& state) {
+  model::Airframe airframe = testing::PaperAirframe();
+  if (state.range(0) > 0) {
+    airframe.w_max = 3000.0;
+    airframe.actuation.model = model::ActuationModel::kRotors;
+  }
+  if (state.range(0) > 1) airframe.motor_time_constant = 0.02;
+  const scenario::Scenario scenario = testing::PaperScenario();
+  const control::DobDscController controller(control::DobDscGains::HaPark2022(), airframe);
+  sim::SimulationOptions o;
+  o.duration = 60.0;
+  o.step = 1e-3;
+  cost::MetricsOptions metrics;
+  metrics.t_ss = 20.0;
+  cost::RunOutput out;
+  for (auto _ : state) {
+    out = cost::RunScenario(airframe, controller, scenario, o, metrics, 0);
+    const cost::Metrics* m = &out.metrics;
+    benchmark::DoNotOptimize(m);
+    benchmark::ClobberMemory();
+  }
+  state.counters["completed"] = out.sim.status == sim::SimulationStatus::kCompleted ? 1.0 : 0.0;
+  state.counters["rmse_steady"] = out.metrics.rmse_steady;
+}
+BENCHMARK(BM_PaperActuation)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+
 void BM_PaperDopri5(benchmark::State& state) {
   sim::SimulationOptions o;
   o.duration = 60.0;

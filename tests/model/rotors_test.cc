@@ -192,6 +192,23 @@ TEST_P(AllocatorTest, ThrustGivesWayBeforeRollPitch) {
   EXPECT_GT(bl.roll_pitch_scale, 0.0);
 }
 
+TEST_P(AllocatorTest, ThrustIsNeverRaisedToMakeRoomForRollPitch) {
+  // Low thrust with a roll torque that needs some rotor below zero: roll is scaled down and the
+  // thrust stays at the command (raising it would feed a saturated torque demand into thrust).
+  const Allocator a = Make();
+  const double F0 = MidThrust(a);
+  const Eigen::Vector4d u(0.2 * F0, 0.5 * F0, -0.3 * F0, 0.0);
+  const Allocation al = a.Allocate(u);
+  const Eigen::Vector4d r = a.Realise(al.w_squared);
+  EXPECT_TRUE(al.limited);
+  EXPECT_LT(al.roll_pitch_scale, 1.0);
+  EXPECT_NEAR(r[0], u[0], kAllocationRelTol * F0);
+  // A negative thrust command is flown as the least the rotors give (zero here).
+  const Allocation bl = a.Allocate(Eigen::Vector4d(-F0, 0.1 * F0, 0.0, 0.0));
+  EXPECT_NEAR(a.Realise(bl.w_squared)[0], 0.0, kAllocationRelTol * F0);
+  EXPECT_EQ(bl.roll_pitch_scale, 0.0);
+}
+
 TEST_P(AllocatorTest, ThrustAboveWhatTheRotorsGiveIsClampedToIt) {
   const Allocator a = Make();
   const double F_max = a.B().row(0).dot(a.upper().transpose());

@@ -703,3 +703,49 @@ TEST(ProblemTuning, NoStagesMeansTheDefaultSearch) {
 
 }  // namespace
 }  // namespace quadtune::problem
+
+namespace quadtune::problem {
+namespace {
+
+TEST(ProblemRotors, EveryActuationKeyRoundTrips) {
+  // An octa with an idle speed and a lag, flown through the rotor chain with a delay in the
+  // sampled loop: every new key saved and loaded back to an equal Problem.
+  Problem p = LoadProblemFile((SourceDir() / "tests/data/golden/ideal/smoke_sampled_rk4.yaml").string());
+  p.airframe.layout = model::RotorLayout::kOctaX;
+  p.airframe.w_min = 50.0;
+  p.airframe.motor_time_constant = 0.03;
+  p.airframe.actuation.model = model::ActuationModel::kRotors;
+  p.airframe.actuation.delay = 0.0051;
+  ExpectRoundTrip(p, "octa_x with idle, lag and delay");
+  // And a custom list with per-rotor values (the preset scalars are unused there, and a file
+  // cannot hold them: they stay at their defaults).
+  const model::Airframe defaults;
+  p.airframe.l = defaults.l;
+  p.airframe.b = defaults.b;
+  p.airframe.c = defaults.c;
+  p.airframe.w_max = defaults.w_max;
+  p.airframe.w_min = defaults.w_min;
+  p.airframe.motor_time_constant = defaults.motor_time_constant;
+  p.airframe.layout = model::RotorLayout::kCustom;
+  model::Rotor each;
+  each.b = 5e-5;
+  each.c = 4e-8;
+  each.w_max = 900.0;
+  each.w_min = 10.0;
+  each.time_constant = 0.02;
+  p.airframe.custom_rotors = model::PresetRotors(model::RotorLayout::kHexaX, 0.3, each);
+  p.airframe.custom_rotors[1].w_max = 950.0;
+  ExpectRoundTrip(p, "custom hexa");
+}
+
+TEST(ProblemRotors, IdealProblemsSaveWithoutTheNewKeys) {
+  // The paper's plant saves to the bytes it saved before the rotor chain existed.
+  const Problem p = LoadProblemFile((SourceDir() / "problems/ha_park_2022.yaml").string());
+  const std::string text = SaveProblemString(p);
+  for (const char* key : {"layout:", "rotor_speed_min:", "motor_time_constant:", "actuation:"}) {
+    EXPECT_EQ(text.find(key), std::string::npos) << key;
+  }
+}
+
+}  // namespace
+}  // namespace quadtune::problem
