@@ -12,6 +12,7 @@
 
 #include "certify/enclosure.h"
 #include "certify/flow.h"
+#include "common/errors.h"
 #include "common/random.h"
 #include "sim/trace.h"
 
@@ -32,6 +33,9 @@ Jet J(double value, double derivative) {
 
 PointRates EvaluatePointRates(const control::DobDscGains& gains, const model::Airframe& airframe,
                               const sim::ClosedLoop& loop, double t, const LoopState& x) {
+  // The certifier's state is the 23 numbers of the ideal plant and DOB-DSC (Verify() runs on
+  // actuation: ideal), never a loop with rotor-speed states.
+  QUADTUNE_DEMAND(loop.size() == x.size());
   LoopState x_dot(x.size());
   loop.Derivative(t, x, sim::NoiseSample{}, &x_dot, nullptr);
   V3J p, p_dot, q, q_dot;

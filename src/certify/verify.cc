@@ -156,7 +156,13 @@ std::string FailureText(const Certificate& c, const Condition& f) {
 
 }  // namespace
 
-Certificate Verify(const VerifyInput& in) {
+Certificate Verify(const VerifyInput& input) {
+  // Theorem 1 is about the paper's plant (1)-(2), which takes (F, tau) exactly: every run of the
+  // certificate uses it, whatever actuation the caller's airframe declares (docs/actuation.md).
+  // The certifier's states are the 23 of that plant and DOB-DSC.
+  VerifyInput ideal = input;
+  ideal.airframe.actuation = model::Actuation{};
+  const VerifyInput& in = ideal;
   std::vector<ValidationError> errors = in.gains.Validate("controller.gains.");
   for (const auto& e : in.options.Validate("certify.")) errors.push_back(e);
   for (const auto& e : in.simulation.Validate("simulation.")) errors.push_back(e);

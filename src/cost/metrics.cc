@@ -11,7 +11,9 @@ namespace quadtune::cost {
 MetricsAccumulator::MetricsAccumulator(const model::Airframe& airframe,
                                        const MetricsOptions& options)
     : airframe_(airframe), options_(options) {
-  if (airframe.layout != model::RotorLayout::kQuadPlus) allocator_.emplace(airframe.Rotors());
+  if (airframe.layout != model::RotorLayout::kQuadPlus || airframe.w_min != 0.0) {
+    allocator_.emplace(airframe.Rotors());
+  }
   realised_ = !airframe.actuation.ideal();
   if (realised_) {
     const std::vector<model::Rotor> rotors = airframe.Rotors();

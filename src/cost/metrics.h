@@ -77,8 +77,8 @@ class MetricsAccumulator final : public sim::SampleObserver {
  private:
   model::Airframe airframe_;
   MetricsOptions options_;
-  // The rotor layout's allocator when it is not the paper's "+" mixer (3), whose closed form
-  // MixInverse() keeps the commanded usage metrics bit for bit as they were.
+  // The rotor layout's allocator when it is not the paper's "+" mixer (3) without an idle
+  // speed, whose closed form MixInverse() keeps the commanded usage metrics bit for bit.
   std::optional<model::Allocator> allocator_;
   bool realised_ = false;  // actuation: rotors
   std::int64_t n_limited_ = 0;

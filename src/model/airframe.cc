@@ -80,6 +80,12 @@ std::vector<ValidationError> Airframe::Validate(const std::string& prefix) const
   // Hover at zero torque must be inside the rotor limits (a high idle speed can forbid it).
   const Allocator alloc(rotors);
   const RotorVector w2 = alloc.Unconstrained(Eigen::Vector4d(HoverThrust(), 0.0, 0.0, 0.0));
+  if ((w2.array() > alloc.upper().array()).any()) {
+    errors.push_back({.key_path = prefix + (layout == RotorLayout::kCustom ? "rotors" : "rotor_speed_max"),
+                      .message = "hover thrust m g = " + FormatNumber(HoverThrust()) +
+                                 " N needs a rotor above its fastest speed in the minimum-norm "
+                                 "allocation: the rotors are too weak where they sit"});
+  }
   if ((w2.array() < alloc.lower().array()).any()) {
     errors.push_back({.key_path = prefix + (layout == RotorLayout::kCustom ? "rotors" : "rotor_speed_min"),
                       .message = "hover thrust m g = " + FormatNumber(HoverThrust()) +

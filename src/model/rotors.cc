@@ -130,7 +130,9 @@ Allocation Allocator::Allocate(const Eigen::Vector4d& u) const {
     k_lo0 = std::max(k_lo0, lo_[i] / f_[i]);
     k_hi0 = std::min(k_hi0, hi_[i] / f_[i]);
   }
-  const double F = std::clamp(u[0], k_lo0, k_hi0);
+  // (max of min, not std::clamp: k_lo0 <= k_hi0 holds for a valid set, but stays defined if a
+  // scaled plant's limits cross.)
+  const double F = std::max(std::min(u[0], k_hi0), k_lo0);
   // k_lo(alpha) <= F: for every rotor with a_i < 0, alpha <= (F f_i - lo_i) / (-a_i).
   for (int i = 0; i < n; ++i) {
     if (a[i] < 0.0) alpha = std::min(alpha, (F * f_[i] - lo_[i]) / -a[i]);

@@ -27,9 +27,21 @@ ClosedLoop::ClosedLoop(const model::Airframe& airframe, const control::Controlle
       controller_(controller),
       scenario_(scenario) {
   if (!plant_.actuation.ideal()) {
-    allocator_.emplace(plant_.Rotors());
-    for (const model::Rotor& r : allocator_->rotors()) {
-      if (r.time_constant > 0.0) lag_states_ = allocator_->size();
+    // The autopilot allocates with the rotors it knows (the nominal airframe); the rotors the
+    // plant has (the scenario's lift, drag and speed scales applied) give what they give.
+    allocator_.emplace(airframe.Rotors());
+    const std::vector<model::Rotor> rotors = plant_.Rotors();
+    plant_B_ = model::Effectiveness(rotors);
+    const int n = static_cast<int>(rotors.size());
+    plant_lo_.resize(n);
+    plant_hi_.resize(n);
+    plant_T_.resize(n);
+    for (int i = 0; i < n; ++i) {
+      const model::Rotor& r = rotors[static_cast<std::size_t>(i)];
+      plant_lo_[i] = r.w_min * r.w_min;
+      plant_hi_[i] = r.w_max * r.w_max;
+      plant_T_[i] = r.time_constant;
+      if (r.time_constant > 0.0) lag_states_ = n;
     }
   }
 }
@@ -49,7 +61,7 @@ State ClosedLoop::InitialState() const {
     EvaluateController(ExogenousAt(0.0), x, NoiseSample{}, &u, &z_dot, nullptr);
     const model::Allocation a =
         allocator_->Allocate(Eigen::Vector4d(u.F, u.tau[0], u.tau[1], u.tau[2]));
-    x.tail(lag_states_) = a.w_squared.cwiseSqrt();
+    x.tail(lag_states_) = a.w_squared.cwiseMax(plant_lo_).cwiseMin(plant_hi_).cwiseSqrt();
   }
   return x;
 }
@@ -98,25 +110,27 @@ void ClosedLoop::PlantDerivative(const Exogenous& e, const State& x,
 
 Eigen::Vector4d ClosedLoop::Actuate(const State& x, const control::ControlOutput& u,
                                     State* x_dot, Sample* sample) const {
-  const model::Allocator& alloc = *allocator_;
-  // (A2)-(A5): the rotor speeds the command asks for, within the limits.
-  const model::Allocation a = alloc.Allocate(Eigen::Vector4d(u.F, u.tau[0], u.tau[1], u.tau[2]));
-  model::RotorVector w2 = a.w_squared;
+  // (A2)-(A5): the rotor speeds the command asks for, within the limits the autopilot knows,
+  // then within the limits the plant's rotors have.
+  const model::Allocation a =
+      allocator_->Allocate(Eigen::Vector4d(u.F, u.tau[0], u.tau[1], u.tau[2]));
+  model::RotorVector w2 = a.w_squared.cwiseMax(plant_lo_).cwiseMin(plant_hi_);
   if (lag_states_ > 0) {
     const int off = rotor_offset();
-    for (int i = 0; i < alloc.size(); ++i) {
-      const double T = alloc.rotors()[static_cast<std::size_t>(i)].time_constant;
+    for (int i = 0; i < w2.size(); ++i) {
+      const double T = plant_T_[i];
       const double w = x[off + i];
       if (T > 0.0) {
         // (A6) on the speed; the thrust follows the actual speed, kept within the limits.
         if (x_dot != nullptr) (*x_dot)[off + i] = model::MotorLagDerivative(w, std::sqrt(w2[i]), T);
-        w2[i] = std::clamp(w * w, alloc.lower()[i], alloc.upper()[i]);
+        w2[i] = std::clamp(w * w, plant_lo_[i], plant_hi_[i]);
       } else if (x_dot != nullptr) {
         (*x_dot)[off + i] = 0.0;  // a rotor without lag follows its command at once
       }
     }
   }
-  const Eigen::Vector4d wrench = alloc.Realise(w2);
+  // (A1) with the plant's rotors.
+  const Eigen::Vector4d wrench = plant_B_ * w2;
   if (sample != nullptr) {
     sample->realised.F = wrench[0];
     sample->realised.tau = wrench.tail<3>();

@@ -64,7 +64,8 @@ class ClosedLoop {
   [[nodiscard]] int size() const { return kPlantStates + controller_.state_size() + lag_states_; }
   /// Index of the first rotor speed in the state (== size() without a motor lag).
   [[nodiscard]] int rotor_offset() const { return kPlantStates + controller_.state_size(); }
-  /// The allocator of `actuation: rotors`; null for the ideal plant.
+  /// The allocator of `actuation: rotors` (built from the nominal airframe: the autopilot's);
+  /// null for the ideal plant.
   [[nodiscard]] const model::Allocator* allocator() const {
     return allocator_ ? &*allocator_ : nullptr;
   }
@@ -120,7 +121,10 @@ class ClosedLoop {
   model::Airframe plant_;
   const control::Controller& controller_;
   const scenario::Scenario& scenario_;
-  std::optional<model::Allocator> allocator_;  // actuation: rotors
+  std::optional<model::Allocator> allocator_;  // actuation: rotors, the nominal rotors
+  model::EffectivenessMatrix plant_B_;         // B of the plant's rotors (scales applied)
+  model::RotorVector plant_lo_, plant_hi_;     // their w_min^2, w_max^2
+  model::RotorVector plant_T_;                 // their motor time constants [s]
   int lag_states_ = 0;                         // n when some rotor has a time constant
 };
 

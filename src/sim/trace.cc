@@ -37,9 +37,12 @@ std::vector<std::string> TraceColumns(const model::Airframe& airframe) {
 void WriteTraceCsv(const std::vector<Sample>& samples, const model::Airframe& airframe,
                    std::ostream& out) {
   const auto cols = TraceColumns(airframe);
-  // The "+" mixer keeps its closed form (3) (today's bytes); other layouts use their allocator.
+  // The "+" mixer without an idle speed keeps its closed form (3) (the paper's bytes); other
+  // airframes use their allocator, whose limits include w_min.
   std::optional<model::Allocator> alloc;
-  if (airframe.layout != model::RotorLayout::kQuadPlus) alloc.emplace(airframe.Rotors());
+  if (airframe.layout != model::RotorLayout::kQuadPlus || airframe.w_min != 0.0) {
+    alloc.emplace(airframe.Rotors());
+  }
   const bool realised = !airframe.actuation.ideal();
   const int n_rotors = static_cast<int>(airframe.Rotors().size());
   for (std::size_t i = 0; i < cols.size(); ++i) out << (i ? "," : "") << cols[i];

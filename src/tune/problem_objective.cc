@@ -123,6 +123,7 @@ Evaluation EvaluateGains(const cost::ObjectiveProblem& p, const control::Control
   if (certificate != nullptr && spec.type == "dob_dsc") {
     certify::VerifyInput in;
     in.airframe = p.airframe;
+    in.airframe.actuation = model::Actuation{};  // Theorem 1's plant (Verify() enforces it too)
     in.gains = spec.dob_dsc;
     in.simulation = p.simulation;
     in.metrics = p.metrics;

@@ -96,6 +96,18 @@ TEST(Verify, SameCertificateBytesForOneAndTwoThreads) {
   EXPECT_EQ(one, two);
 }
 
+TEST(Verify, ARotorPlantIsCertifiedAsTheIdealPlantTheTheoremIsAbout) {
+  // Theorem 1 covers the paper's plant only: an airframe that declares the rotor chain (here
+  // with a motor lag, whose rotor-speed states the certifier's 23-state loop does not have) gets
+  // the certificate of the ideal plant, byte for byte.
+  VerifyInput in = ShortHover(0.02, 400);
+  const std::string ideal = CertificateJson(Verify(in));
+  in.airframe.layout = model::RotorLayout::kQuadX;
+  in.airframe.motor_time_constant = 0.02;
+  in.airframe.actuation.model = model::ActuationModel::kRotors;
+  EXPECT_EQ(CertificateJson(Verify(in)), ideal);
+}
+
 // Found by the certificate fuzzer (tests/fuzz): a number beyond double (1e400) made
 // nlohmann::json throw out_of_range, which escaped CheckCertificateJson as a non-InputError.
 TEST(CheckCertificate, NumberBeyondDoubleIsNotACertificate) {

@@ -272,6 +272,22 @@ TEST(AirframeRotors, IdleTooHighForHoverIsRefused) {
   EXPECT_EQ(errors[0].key_path, "airframe.rotor_speed_min");
 }
 
+TEST(AirframeRotors, ARotorTooWeakForHoverWhereItSitsIsRefused) {
+  // Enough thrust in all, but one rotor far out on an arm gets more than its share of hover in
+  // the minimum-norm allocation and would have to turn past its top speed.
+  Airframe a;
+  a.m = 1.0;
+  a.layout = RotorLayout::kCustom;
+  Rotor e = Each();  // 4 b w_max^2 = 69 N against m g = 9.81 N
+  a.custom_rotors = PresetRotors(RotorLayout::kQuadX, 0.3, e);
+  ASSERT_TRUE(a.Validate("airframe.").empty());
+  a.custom_rotors[0].w_max = 200.0;  // its share of hover needs about 450 rad/s
+  const auto errors = a.Validate("airframe.");
+  ASSERT_FALSE(errors.empty());
+  EXPECT_EQ(errors[0].key_path, "airframe.rotors");
+  EXPECT_NE(errors[0].message.find("above its fastest speed"), std::string::npos) << errors[0].message;
+}
+
 TEST(AirframeRotors, MaxThrustSumsEveryRotor) {
   Airframe a;
   a.b = 1e-5;

@@ -243,5 +243,25 @@ TEST(RotorPlant, AThrustBeyondTheRotorsIsNotFlown) {
   }
 }
 
+TEST(RotorPlant, TheAutopilotAllocatesWithTheNominalRotorsAndThePlantFliesItsOwn) {
+  // A scenario whose rotors give 80% of the nominal lift: the allocation is the nominal one, so
+  // the realised thrust is 0.8 times the command (nothing at a limit), and the vehicle sinks at
+  // (0.8 F - m g) / m from hover.
+  model::Airframe a = QuadX();
+  const double F = a.m * a.g;
+  const ThrustStep c(F, F, 0.0);
+  scenario::Scenario s;
+  s.lift_scale = 0.8;
+  const ClosedLoop loop(a, c, s);
+  Keep keep;
+  ASSERT_TRUE(Simulate(loop, Sampled(0.5), &keep).ok());
+  const double acc = 0.8 * F / a.m - a.g;
+  for (const Sample& x : keep.samples) {
+    EXPECT_NEAR(x.realised.F, 0.8 * F, 1e-12 * F) << "t = " << x.t;
+    EXPECT_FALSE(x.allocation_limited);
+    ASSERT_NEAR(x.x.p.z(), 0.5 * acc * x.t * x.t, kDelayPositionTol) << "t = " << x.t;
+  }
+}
+
 }  // namespace
 }  // namespace quadtune::sim
