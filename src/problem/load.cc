@@ -204,6 +204,7 @@ void ReadAirframe(YamlReader& r, const YAML::Node& n, const std::string& path,
   ok = r.ReadVector<3>(n, path, "inertia", &a->J) && ok;
   ok = r.ReadDouble(n, path, "gravity", &a->g) && ok;
   if (custom) {
+    if (!r.Has(n, "rotors")) return;  // ExpectMap named the missing key
     const YAML::Node list = n["rotors"];
     if (!list.IsSequence() || list.size() == 0) {
       r.Error(list, path + ".rotors", "expected a list of rotors");
@@ -252,6 +253,7 @@ bool ReadActuation(YamlReader& r, const YAML::Node& n, model::Actuation* a) {
   };
   if (n.IsScalar()) return model_of(n, path);
   if (!r.ExpectMap(n, path, {"model", "delay"}, {"model"})) return false;
+  if (!r.Has(n, "model")) return false;  // ExpectMap named the missing key
   if (!n["model"].IsScalar()) {
     r.Error(n["model"], path + ".model", "expected 'ideal' or 'rotors'");
     return false;
