@@ -6,7 +6,8 @@ find_package(NLopt REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 
 add_library(quadtune_certify STATIC options.cc theorem.cc bounds.cc lyapunov.cc suprema.cc
-  certificate.cc verify.cc interval.cc region.cc enclosure.cc)
+  certificate.cc verify.cc interval.cc region.cc enclosure.cc quadratic.cc
+  quadratic_certificate.cc)
 add_library(quadtune::certify ALIAS quadtune_certify)
 target_link_libraries(quadtune_certify PUBLIC quadtune::cost
   PRIVATE Ceres::ceres NLopt::nlopt OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)
@@ -17,5 +18,6 @@ find_library(QUADTUNE_MPFR_LIBRARY mpfr REQUIRED)
 find_path(QUADTUNE_MPFR_INCLUDE mpfr.h REQUIRED)
 target_include_directories(quadtune_certify PRIVATE ${QUADTUNE_MPFR_INCLUDE})
 target_link_libraries(quadtune_certify PRIVATE ${QUADTUNE_MPFR_LIBRARY})
-set_source_files_properties(interval.cc region.cc enclosure.cc PROPERTIES COMPILE_OPTIONS
+set_source_files_properties(interval.cc region.cc enclosure.cc quadratic.cc
+  quadratic_certificate.cc PROPERTIES COMPILE_OPTIONS
   -ffp-contract=off)

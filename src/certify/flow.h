@@ -208,6 +208,13 @@ struct RatesT {
   T psi;                              ///< zeta^2 (1 + thetabar^2).
   T y_phi, y_theta;                   ///< sec^2 phi = 1 + phibar^2, sec^2 theta.
   T eps1;                             ///< zeta where eps1 != 0 (15).
+  // The rates of the error coordinates that the derivation forms on the way (the quadratic
+  // certificate's z', ErrorRatesAtT below):
+  Vec3T<T> e_p_dot;  ///< e_p' = Phi e_1 - Gamma_p e_p.
+  Vec3T<T> e1_dot;   ///< e_1'.
+  Vec3T<T> e2_dot;   ///< e_2' (the Gamma_1^-1 w_1 terms cancelled).
+  Vec3T<T> Phi_e1;   ///< Phi(psi) e_1.
+  Vec3T<T> Y;        ///< [sec^2 phi, sec^2 theta, 1].
 };
 
 /// alpha_1' and alpha_2' along the flow by forward mode (Dual<T, 1>) through ZetaAlpha12,
@@ -297,7 +304,60 @@ RatesT<T> RatesAtT(const control::DobDscGains& k,
   out.y_phi = s.Y[0];
   out.y_theta = s.Y[1];
   out.eps1 = s.eps1;
+  out.e_p_dot = s.e_p_dot;
+  out.e1_dot = e1_rate;
+  out.e2_dot = Vec3T<T>(e2_rates[0], e2_rates[1], e2_rates[2]);
+  out.Phi_e1 = s.Phi_e1;
+  out.Y = s.Y;
   return out;
+}
+
+/// The 23 error states of the quadratic certificate, z = (e_p, e_1, e_2, e_3, w_1, w_2, dtilde,
+/// tautilde): e_p first, then the 20 coordinates of Theorem 1 in Packed order.
+inline constexpr int kErrorStates = 23;
+template <typename T>
+using ErrorStateT = Eigen::Matrix<T, kErrorStates, 1>;
+
+/// z' of the closed loop in error coordinates, the vector field f(z, w) of the quadratic
+/// certificate (docs/quadratic-certificate.md, (Q1)); w is the exogenous point (reference
+/// derivatives and disturbance values in `pt`, disturbance rates d', tau_d' here):
+///   e_p' = Phi e_1 - Gamma_p e_p                                  (8)
+///   e_1', e_2'  as in RatesAtT                                      (8), (9), (15), (22)
+///   e_3' = q'' - alphabar_2' = -K_3 e_3 - Y e_2 + tautilde         (27)
+///   w_1' = -Gamma_1^-1 w_1 - alpha_1'                              (11)
+///   w_2' = -Gamma_2^-1 w_2 - alpha_2'                              (11)
+///   dtilde' = d' - dhat' = d' - L_1 dtilde - Phi e_1               (16)
+///   tautilde' = tau_d' - tauhat' = tau_d' - L_2 tautilde - e_3     (28)
+/// (dhat' = rho_1' + L_1 p'' = L_1 (d - dhat) + Phi e_1 with (1); tauhat' = rho_2' + L_2 q'' =
+/// L_2 tautilde + e_3 with (2).) Same values as the simulated loop's coordinates differentiated
+/// along its flow (tests/certify/quadratic_test.cc).
+template <typename T>
+ErrorStateT<T> ErrorRatesAtT(const control::DobDscGains& k,
+                             const model::Airframe& airframe,
+                             const RegionPointT<T>& pt,
+                             const Vec3T<T>& d_dot,
+                             const Vec3T<T>& tau_d_dot,
+                             T* eps1 = nullptr) {
+  const RatesT<T> q = RatesAtT<T>(k, airframe, pt);
+  if (eps1 != nullptr) *eps1 = q.eps1;
+  const auto& c = pt.c;
+  ErrorStateT<T> z_dot;
+  for (int i = 0; i < 3; ++i) {
+    const T e2 = c[static_cast<std::size_t>(3 + i)], e3 = c[static_cast<std::size_t>(6 + i)];
+    const T w2 = c[static_cast<std::size_t>(11 + i)];
+    const T d_tilde = c[static_cast<std::size_t>(14 + i)];
+    const T tau_tilde = c[static_cast<std::size_t>(17 + i)];
+    z_dot[i] = q.e_p_dot[i];
+    z_dot[3 + i] = q.e1_dot[i];
+    z_dot[6 + i] = q.e2_dot[i];
+    z_dot[9 + i] = -k.K3[i] * e3 - q.Y[i] * e2 + tau_tilde;                    // (27)
+    z_dot[14 + i] = -w2 / k.Gamma2[i] - q.alpha2_dot[i];                         // (11)
+    z_dot[17 + i] = d_dot[i] - k.L1[i] * d_tilde - q.Phi_e1[i];                  // (16)
+    z_dot[20 + i] = tau_d_dot[i] - k.L2[i] * tau_tilde - e3;                     // (28)
+  }
+  z_dot[12] = -c[9] / k.Gamma1[0] - q.alpha1_dot[0];  // (11)
+  z_dot[13] = -c[10] / k.Gamma1[1] - q.alpha1_dot[1];
+  return z_dot;
 }
 
 }  // namespace quadtune::certify

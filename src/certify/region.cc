@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "certify/interval.h"
 #include "certify/suprema.h"
@@ -116,6 +117,34 @@ CertifiedRegion RegionOf(const control::DobDscGains& gains,
     region.e_p_box[i] = std::max(e0[i], RoundUp(r / gains.Gamma_p[i]));
   }
   return region;
+}
+
+std::array<ValueRange, 6> DisturbanceRateRanges(const std::vector<scenario::Scenario>& scenarios) {
+  std::array<ValueRange, 6> out{};
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < scenarios.size(); ++k) {
+    const scenario::Disturbance* dist[2] = {&scenarios[k].d, &scenarios[k].tau_d};
+    for (int which = 0; which < 2; ++which) {
+      for (int i = 0; i < 3; ++i) {
+        ValueRange r = SignalRange(dist[which]->axes[static_cast<std::size_t>(i)], 1);
+        for (const auto& step : dist[which]->steps) {
+          const double v = step.value[i];
+          if (v == 0.0) continue;
+          if (!(step.rise_time > 0.0)) {
+            r.lo = v < 0.0 ? -kInf : r.lo;
+            r.hi = v > 0.0 ? kInf : r.hi;
+            continue;
+          }
+          const Interval slope = Interval(v) / Interval(step.rise_time);
+          r.lo = RoundDown(r.lo + std::min(0.0, slope.lo));
+          r.hi = RoundUp(r.hi + std::max(0.0, slope.hi));
+        }
+        auto& o = out[static_cast<std::size_t>(3 * which + i)];
+        o = k == 0 ? r : HullOf(o, r);
+      }
+    }
+  }
+  return out;
 }
 
 std::vector<std::string> CertifiedRegion::Outside() const {

@@ -75,4 +75,10 @@ struct CertifiedRegion {
                                        const std::vector<scenario::Scenario>& scenarios,
                                        double mu_2);
 
+/// Ranges of d' (3) and tau_d' (3) over all t, the hull over the scenarios, outward-rounded:
+/// a sinusoid sum in +-sum |A| w, a ramp adds [min(0, v/T), max(0, v/T)], a jump (rise time
+/// 0) makes the range infinite.
+[[nodiscard]] std::array<ValueRange, 6> DisturbanceRateRanges(
+    const std::vector<scenario::Scenario>& scenarios);
+
 }  // namespace quadtune::certify

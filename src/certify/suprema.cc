@@ -156,6 +156,23 @@ class CertifyObserver final : public sim::SampleObserver {
   RunRecord* out_;
 };
 
+class StateVisitor final : public sim::SampleObserver {
+ public:
+  StateVisitor(const RecordingController& rec,
+               const std::function<void(const sim::Sample&, const LoopState&)>& visit)
+      : rec_(rec), visit_(visit) {}
+  void OnSample(std::int64_t /*k*/, const sim::Sample& s) override {
+    LoopState x(sim::kPlantStates + rec_.state_size());
+    sim::SetPlantPart(s.x, &x);
+    x.tail(rec_.state_size()) = rec_.last_z();
+    visit_(s, x);
+  }
+
+ private:
+  const RecordingController& rec_;
+  const std::function<void(const sim::Sample&, const LoopState&)>& visit_;
+};
+
 void SetEvidence(Suprema* s, const char* evidence, std::int64_t samples) {
   for (Supremum* p : {&s->beta_1, &s->beta_2, &s->psi_max, &s->y_max}) {
     p->evidence = evidence;
@@ -204,6 +221,17 @@ std::vector<RunRecord> RunScenarios(const control::DobDscGains& gains,
     SetEvidence(&rr.suprema, "trajectory", rr.samples);
   }
   return runs;
+}
+
+sim::SimulationResult VisitRunStates(
+    const control::DobDscGains& gains, const model::Airframe& airframe,
+    const scenario::Scenario& scenario, const sim::SimulationOptions& simulation,
+    const std::function<void(const sim::Sample&, const LoopState&)>& visit) {
+  const control::DobDscController controller(gains, airframe);
+  const RecordingController rec(controller);
+  const sim::ClosedLoop loop(airframe, rec, scenario);
+  StateVisitor obs(rec, visit);
+  return sim::Simulate(loop, simulation, &obs);
 }
 
 Suprema TrajectorySuprema(const std::vector<RunRecord>& runs) {

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -92,6 +93,14 @@ struct RunRecord {
   std::vector<double> t, V_T, e_p;  ///< Per sample: time, V_T and ||p - p_r|| (refutation).
   Suprema suprema;                ///< Along this run (trajectory evidence).
 };
+
+/// Runs one scenario on `airframe` and hands every sample to `visit` with the full closed-loop
+/// state of that sample (plant and the controller's states as the law saw them), the state the
+/// error coordinates are computed from. Returns the simulation result.
+sim::SimulationResult VisitRunStates(
+    const control::DobDscGains& gains, const model::Airframe& airframe,
+    const scenario::Scenario& scenario, const sim::SimulationOptions& simulation,
+    const std::function<void(const sim::Sample&, const LoopState&)>& visit);
 
 /// Runs every scenario (in parallel over scenarios with `threads`; results in scenario order).
 [[nodiscard]] std::vector<RunRecord> RunScenarios(

@@ -1,10 +1,12 @@
-// quadtune verify PROBLEM [--gains FILE] [--mode strict|paper] [--evidence trajectory|set-sampled|interval]
+// quadtune verify PROBLEM [--gains FILE] [--theorem theorem1|quadratic] [--mode strict|paper]
+//                         [--evidence trajectory|set-sampled|interval]
 //                         [--out DIR] [--threads N]
 #include <algorithm>
 #include <cstdio>
 
 #include <CLI/CLI.hpp>
 
+#include "certify/quadratic.h"
 #include "certify/verify.h"
 #include "cli/commands.h"
 #include "problem/problem.h"
@@ -19,10 +21,40 @@ struct VerifyArgs {
   std::string gains_file;
   std::string mode;
   std::string evidence;
+  std::string theorem = "theorem1";
   std::string out_dir = "out/verify";
   long long threads = 1;
   bool no_report = false;
 };
+
+/// --theorem quadratic: the quadratic certificate (docs/quadratic-certificate.md).
+int RunVerifyQuadratic(const VerifyArgs& a, const problem::Problem& p,
+                       const certify::VerifyInput& in, Context& ctx) {
+  if (!a.mode.empty() || !a.evidence.empty()) {
+    throw InputError("--mode and --evidence are options of Theorem 1; the quadratic certificate "
+                     "is always strict and proved on interval evidence");
+  }
+  certify::QuadraticOptions options;
+  options.search_per_state = true;
+  options.search_evaluations = 1500;
+  const certify::QuadraticCertificate cert = certify::VerifyQuadratic(in, options);
+  report::OutputDir dir(a.out_dir);
+  dir.Stage("certificate_quadratic.json", certify::QuadraticCertificateJson(cert));
+  dir.Stage("problem.yaml", problem::SaveProblemString(p));
+  dir.Commit();
+  ctx.out << "quadtune verify " << p.name << ": " << certify::QuadraticSummary(cert) << "wrote "
+          << dir.File("certificate_quadratic.json") << "\n";
+  if (!p.airframe.actuation.ideal()) {
+    ctx.err << "quadtune verify: note: the quadratic certificate is about the paper's plant; "
+               "this problem declares actuation: rotors, which it does not cover "
+               "(docs/actuation.md)\n";
+  }
+  if (!cert.violations.empty()) {
+    ctx.err << "quadtune verify: " << cert.violations.size()
+            << " VIOLATION(S): a run contradicts the proof (see refutation.violations)\n";
+  }
+  return cert.verdict == "certified" ? kExitOk : kExitNegative;
+}
 
 int RunVerify(const VerifyArgs& a, Context& ctx) {
   problem::Problem p = LoadProblemWithGains(a.problem_file, a.gains_file);
@@ -31,6 +63,10 @@ int RunVerify(const VerifyArgs& a, Context& ctx) {
                      p.controller.type + "' (verify needs type dob_dsc)");
   }
   certify::VerifyInput in = problem::VerifyInputOf(p, CheckedThreads(a.threads, false));
+  if (a.theorem == "quadratic") return RunVerifyQuadratic(a, p, in, ctx);
+  if (a.theorem != "theorem1") {
+    throw InputError("--theorem: expected theorem1 or quadratic, got '" + a.theorem + "'");
+  }
   if (!a.mode.empty()) {
     const auto m = certify::ParseMode(a.mode);
     if (!m) throw InputError("--mode: expected strict or paper, got '" + a.mode + "'");
@@ -90,6 +126,11 @@ void AddVerifyCommand(CLI::App& app, Context& ctx) {
                   "the region, default: a lower estimate, so at best 'certified on sampled "
                   "evidence') or interval (rigorous enclosures over the region: 'proved'); "
                   "overrides certify.evidence");
+  cmd->add_option("--theorem", args->theorem,
+                  "theorem1 (Ha & Park's Theorem 1, default) or quadratic (a quadratic Lyapunov "
+                  "function of the 23 error states with a rigorous bound on the nonlinear "
+                  "remainder: proves practical gains; writes DIR/certificate_quadratic.json)")
+      ->capture_default_str();
   cmd->add_option("--out", args->out_dir, "Output directory (created if missing)")
       ->capture_default_str();
   cmd->add_option("--threads", args->threads,

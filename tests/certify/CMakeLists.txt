@@ -8,3 +8,5 @@ quadtune_add_test(certify_mutation_test SOURCES mutation_test.cc
   LIBS quadtune::certify quadtune::problem nlohmann_json::nlohmann_json)
 quadtune_add_test(certify_interval_test SOURCES interval_test.cc
   LIBS quadtune::certify quadtune::problem nlohmann_json::nlohmann_json)
+quadtune_add_test(certify_quadratic_test SOURCES quadratic_test.cc
+  LIBS quadtune::certify quadtune::problem nlohmann_json::nlohmann_json)
