@@ -50,8 +50,10 @@ struct QuadraticOptions {
   int max_boxes = 32;  ///< Branch and bound budget of one G(s) (boxes evaluated), >= 1.
   /// Evaluations of the search for Q = diag(weights of the 8 groups of z) and the decay
   /// fraction (pattern search on the merit below); 0 keeps Q = I and decay_fraction.
-  int search_evaluations = 400;
-  bool search_per_state = false;  ///< One weight per error state instead of per group.
+  int search_evaluations = 1500;
+  /// One weight per error state (23) instead of one per group (8). Per state proves the
+  /// hover of problems/hover_450_practical.yaml; per group does not (ratio 1.2 at the start).
+  bool search_per_state = true;
   [[nodiscard]] std::vector<ValidationError> Validate(const std::string& prefix) const;
 };
 

@@ -248,15 +248,25 @@ QuadraticCertificate VerifyQuadratic(const VerifyInput& input, const QuadraticOp
       c.e_p_bound = EpBound(c.lyap, c.level);
       c.e_p_ultimate_bound = EpBound(c.lyap, c.ultimate_level);
     } else {
-      c.explanation =
-          Fmt("No level c >= V(z(0)) = %.6g is proved invariant: lambda sqrt(c) > 2 G(c) "
-              "fails at every level tried in [%.3g, %.3g]; ",
-              V0_max, lo, options.level_max) +
-          Fmt("closest at c = %.6g, where 2 G(c) / (lambda sqrt(c)) = %.6g (lambda = %.6g 1/s). ",
-              best_ratio_level, best_ratio, lambda) +
-          "G is the remainder of the linearisation plus the forcing of the reference and "
-          "disturbance rates; smaller disturbance rates, a smaller initial error or faster "
-          "slowest modes (K, L, Gamma_p) lower it.";
+      if (std::isfinite(best_ratio)) {
+        c.explanation =
+            Fmt("No level c >= V(z(0)) = %.6g is proved invariant: lambda sqrt(c) > 2 G(c) "
+                "fails at every level tried in [%.3g, %.3g]; ",
+                V0_max, lo, options.level_max) +
+            Fmt("closest at c = %.6g, where 2 G(c) / (lambda sqrt(c)) = %.6g (lambda = %.6g "
+                "1/s). ",
+                best_ratio_level, best_ratio, lambda) +
+            "G is the remainder of the linearisation plus the forcing of the reference and "
+            "disturbance rates; smaller disturbance rates, a smaller initial error or faster "
+            "slowest modes (K, L, Gamma_p) lower it.";
+      } else {
+        c.explanation =
+            Fmt("No level c >= V(z(0)) = %.6g is proved invariant: the remainder is unbounded "
+                "on every level tried in [%.3g, %.3g] (zeta, the thrust per unit mass, may "
+                "reach 0 on the level set, so the desired tilt is undefined). The start is too "
+                "far from the reference for a local proof: start closer.",
+                V0_max, lo, options.level_max);
+      }
     }
   }
   for (std::size_t k = 0; k < c.starts.size() && c.level > 0.0; ++k) {

@@ -34,10 +34,7 @@ int RunVerifyQuadratic(const VerifyArgs& a, const problem::Problem& p,
     throw InputError("--mode and --evidence are options of Theorem 1; the quadratic certificate "
                      "is always strict and proved on interval evidence");
   }
-  certify::QuadraticOptions options;
-  options.search_per_state = true;
-  options.search_evaluations = 1500;
-  const certify::QuadraticCertificate cert = certify::VerifyQuadratic(in, options);
+  const certify::QuadraticCertificate cert = certify::VerifyQuadratic(in, certify::QuadraticOptions{});
   report::OutputDir dir(a.out_dir);
   dir.Stage("certificate_quadratic.json", certify::QuadraticCertificateJson(cert));
   dir.Stage("problem.yaml", problem::SaveProblemString(p));
