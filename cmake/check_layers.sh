@@ -3,7 +3,8 @@
 # of a module may include only its own module and modules before it in this list. Third-party
 # headers stay where the README "Layout" puts them: yaml-cpp in problem/, NLopt, Ceres and
 # OpenMP in the .cc files of tune/ and certify/, nlohmann/json in .cc files (and the internal
-# app/json_util.h and report/ internals) only, never in a public header of another module.
+# app/json_util.h, certify/json_support.h and report/ internals) only, never in a public header
+# of another module.
 set -euo pipefail
 root="${1:-$(dirname "${BASH_SOURCE[0]}")/..}"
 cd "$root/src"
@@ -36,9 +37,10 @@ for file in $(find . -name '*.h' -o -name '*.cc' | sort); do
     echo "src/${file#./}: NLopt, Ceres or OpenMP in a header"; fail=1
   fi
   # nlohmann/json: .cc files, and only these headers (internal to their module).
-  if [[ "$file" == *.h && "$file" != ./app/json_util.h && "$file" != ./report/run_data.h ]] &&
+  if [[ "$file" == *.h && "$file" != ./app/json_util.h && "$file" != ./report/run_data.h &&
+        "$file" != ./certify/json_support.h ]] &&
      [[ -n "$(third '^#include <nlohmann/')" ]]; then
-    echo "src/${file#./}: nlohmann/json in a header (allowed: app/json_util.h, report/run_data.h)"; fail=1
+    echo "src/${file#./}: nlohmann/json in a header (allowed: app/json_util.h, report/run_data.h, certify/json_support.h)"; fail=1
   fi
 done
 if (( fail )); then echo "layering: FAILED"; exit 1; fi

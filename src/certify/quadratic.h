@@ -54,6 +54,11 @@ struct QuadraticOptions {
   /// One weight per error state (23) instead of one per group (8). Per state proves the
   /// hover of problems/hover_450_practical.yaml; per group does not (ratio 1.2 at the start).
   bool search_per_state = true;
+  /// Every scenario's initial error state must lie in the proved level set (else the
+  /// scenario is uncovered and nothing is certified). False: the largest level around zero
+  /// error is proved whatever the starts; a start outside it is noted and its run is not
+  /// checked against the claim (what the proof gives for the class, e.g. the paper's 5 m start).
+  bool require_starts = true;
   [[nodiscard]] std::vector<ValidationError> Validate(const std::string& prefix) const;
 };
 
@@ -163,6 +168,7 @@ struct ShellStep {
 struct QuadraticRun {
   std::string scenario, status, message;
   bool ok = false;            ///< The run completed.
+  bool start_inside = false;  ///< V(z(0)) <= c: the claim speaks about this run.
   double V0 = 0.0;            ///< V(z(0)).
   double max_V = 0.0;         ///< max V over the samples.
   double tail_max_V = 0.0;    ///< max V over t >= time_to_ultimate (-1: no such sample).

@@ -160,7 +160,9 @@ QuadraticCertificate VerifyQuadratic(const VerifyInput& input, const QuadraticOp
   } else {
     int evaluations = 0;
     c.lyap = options.search_evaluations > 0
-                 ? SearchLyapunov(in.gains, in.airframe, A, c.box, starts, options, &evaluations)
+                 ? SearchLyapunov(in.gains, in.airframe, A, c.box,
+                                  options.require_starts ? starts : std::vector<ZVec>{}, options,
+                                  &evaluations)
                  : BuildLyapunov(A, -options.decay_fraction * [&] {
                      QuadraticLyapunov probe = BuildLyapunov(A, 0.0);
                      return probe.spectral_abscissa;
@@ -194,7 +196,7 @@ QuadraticCertificate VerifyQuadratic(const VerifyInput& input, const QuadraticOp
   if (proved_linear) {
     // The largest invariant level on the grid (from the top), then log bisection upward.
     const int n = options.level_grid;
-    const double lo = std::max(options.level_min, V0_max);
+    const double lo = std::max(options.level_min, options.require_starts ? V0_max : 0.0);
     double pass = -1.0, pass_G = kInf, fail = -1.0, best_ratio = kInf, best_ratio_level = 0.0;
     for (int k = n - 1; k >= 0 && lo <= options.level_max; --k) {
       const double s = lo * std::pow(options.level_max / lo, static_cast<double>(k) / (n - 1));
@@ -250,9 +252,10 @@ QuadraticCertificate VerifyQuadratic(const VerifyInput& input, const QuadraticOp
     } else {
       if (std::isfinite(best_ratio)) {
         c.explanation =
-            Fmt("No level c >= V(z(0)) = %.6g is proved invariant: lambda sqrt(c) > 2 G(c) "
-                "fails at every level tried in [%.3g, %.3g]; ",
-                V0_max, lo, options.level_max) +
+            (options.require_starts ? Fmt("No level c >= V(z(0)) = %.6g is proved invariant: ", V0_max)
+                                    : std::string("No level c is proved invariant: ")) +
+            Fmt("lambda sqrt(c) > 2 G(c) fails at every level tried in [%.3g, %.3g]; ", lo,
+                options.level_max) +
             Fmt("closest at c = %.6g, where 2 G(c) / (lambda sqrt(c)) = %.6g (lambda = %.6g "
                 "1/s). ",
                 best_ratio_level, best_ratio, lambda) +
@@ -261,17 +264,23 @@ QuadraticCertificate VerifyQuadratic(const VerifyInput& input, const QuadraticOp
             "slowest modes (K, L, Gamma_p) lower it.";
       } else {
         c.explanation =
-            Fmt("No level c >= V(z(0)) = %.6g is proved invariant: the remainder is unbounded "
+            Fmt("No level c >= %.6g is proved invariant: the remainder is unbounded "
                 "on every level tried in [%.3g, %.3g] (zeta, the thrust per unit mass, may "
                 "reach 0 on the level set, so the desired tilt is undefined). The start is too "
-                "far from the reference for a local proof: start closer.",
-                V0_max, lo, options.level_max);
+                "far from the reference for a local proof: start closer, or see --any-start.",
+                lo, lo, options.level_max);
       }
     }
   }
   for (std::size_t k = 0; k < c.starts.size() && c.level > 0.0; ++k) {
     if (!(c.starts[k].second <= c.level)) {
-      c.uncovered.push_back("scenario " + c.starts[k].first + Fmt(": V(z(0)) = %.6g above c = %.6g", c.starts[k].second, c.level));
+      const std::string what = "scenario " + c.starts[k].first +
+                               Fmt(": V(z(0)) = %.6g above c = %.6g", c.starts[k].second, c.level);
+      if (options.require_starts) {
+        c.uncovered.push_back(what);
+      } else {
+        c.notes.push_back(what + " (require_starts off: its run is not checked against the claim)");
+      }
     }
   }
 
@@ -300,6 +309,7 @@ QuadraticCertificate VerifyQuadratic(const VerifyInput& input, const QuadraticOp
         });
     run.status = std::string(sim::ToString(res.status));
     run.ok = res.ok();
+    run.start_inside = c.level > 0.0 && c.starts[c.runs.size()].second <= c.level;
     run.message = res.message;
     c.runs.push_back(run);
   }
@@ -309,6 +319,7 @@ QuadraticCertificate VerifyQuadratic(const VerifyInput& input, const QuadraticOp
       return std::sqrt(value) > std::sqrt(bound) * (1.0 + kQuadRefutationRelTol) + kQuadRefutationAbsTol;
     };
     for (const QuadraticRun& r : c.runs) {
+      if (!r.start_inside) continue;
       if (!r.ok) {
         c.violations.push_back("scenario " + r.scenario + ": the run ended with " + r.status +
                                " (" + r.message + ") inside the certified region");
@@ -376,6 +387,7 @@ std::string QuadraticCertificateJson(const QuadraticCertificate& c) {
   o["max_boxes"] = c.options.max_boxes;
   o["search_evaluations"] = c.options.search_evaluations;
   o["search_per_state"] = c.options.search_per_state;
+  o["require_starts"] = c.options.require_starts;
   j["options"] = o;
   auto matrix = [](const Eigen::MatrixXd& m) {
     ordered_json a = ordered_json::array();
@@ -437,6 +449,7 @@ std::string QuadraticCertificateJson(const QuadraticCertificate& c) {
     ordered_json e;
     e["scenario"] = r.scenario;
     e["status"] = r.status;
+    e["start_inside"] = r.start_inside;
     e["V0"] = Num(r.V0);
     e["max_V"] = Num(r.max_V);
     e["tail_max_V"] = r.tail_max_V >= 0.0 ? Num(r.tail_max_V) : ordered_json(nullptr);
@@ -584,7 +597,10 @@ CheckResult CheckQuadraticCertificateJson(const std::string& text) {
   const json& violations = Get(refutation, "refutation.", "violations");
   if (!uncovered.is_array()) Malformed("uncovered", "expected a list");
   if (!violations.is_array()) Malformed("refutation.violations", "expected a list");
-  const bool claimed = holds && lambda > 0.0 && std::isfinite(q.rho) && inside && uncovered.empty();
+  const json& require = Get(o, "options.", "require_starts");
+  if (!require.is_boolean()) Malformed("options.require_starts", "expected true or false");
+  const bool claimed = holds && lambda > 0.0 && std::isfinite(q.rho) &&
+                       (inside || !require.get<bool>()) && uncovered.empty();
   r.verdict = !claimed ? "not certified" : violations.empty() ? "certified" : "unknown";
   if (r.verdict != verdict_j.get<std::string>()) {
     r.mismatches.push_back("verdict: recorded " + verdict_j.get<std::string>() + ", recomputed " +

@@ -25,6 +25,7 @@ struct VerifyArgs {
   std::string out_dir = "out/verify";
   long long threads = 1;
   bool no_report = false;
+  bool any_start = false;
 };
 
 /// --theorem quadratic: the quadratic certificate (docs/quadratic-certificate.md).
@@ -34,7 +35,9 @@ int RunVerifyQuadratic(const VerifyArgs& a, const problem::Problem& p,
     throw InputError("--mode and --evidence are options of Theorem 1; the quadratic certificate "
                      "is always strict and proved on interval evidence");
   }
-  const certify::QuadraticCertificate cert = certify::VerifyQuadratic(in, certify::QuadraticOptions{});
+  certify::QuadraticOptions options;
+  options.require_starts = !a.any_start;
+  const certify::QuadraticCertificate cert = certify::VerifyQuadratic(in, options);
   report::OutputDir dir(a.out_dir);
   dir.Stage("certificate_quadratic.json", certify::QuadraticCertificateJson(cert));
   dir.Stage("problem.yaml", problem::SaveProblemString(p));
@@ -61,6 +64,7 @@ int RunVerify(const VerifyArgs& a, Context& ctx) {
   }
   certify::VerifyInput in = problem::VerifyInputOf(p, CheckedThreads(a.threads, false));
   if (a.theorem == "quadratic") return RunVerifyQuadratic(a, p, in, ctx);
+  if (a.any_start) throw InputError("--any-start is an option of --theorem quadratic");
   if (a.theorem != "theorem1") {
     throw InputError("--theorem: expected theorem1 or quadratic, got '" + a.theorem + "'");
   }
@@ -128,6 +132,9 @@ void AddVerifyCommand(CLI::App& app, Context& ctx) {
                   "function of the 23 error states with a rigorous bound on the nonlinear "
                   "remainder: proves practical gains; writes DIR/certificate_quadratic.json)")
       ->capture_default_str();
+  cmd->add_flag("--any-start", args->any_start,
+               "with --theorem quadratic: prove the largest level around zero error even when a "
+               "scenario starts outside it (that start is noted and its run not checked)");
   cmd->add_option("--out", args->out_dir, "Output directory (created if missing)")
       ->capture_default_str();
   cmd->add_option("--threads", args->threads,
