@@ -455,6 +455,8 @@ std::string QuadraticCertificateJson(const QuadraticCertificate& c) {
     e["tail_max_V"] = r.tail_max_V >= 0.0 ? Num(r.tail_max_V) : ordered_json(nullptr);
     e["max_e_p"] = Num(r.max_e_p);
     e["max_e_p_axis"] = json_support::Vec(r.max_e_p_axis);
+    e["tail_e_p_axis"] =
+        r.tail_max_e_p >= 0.0 ? json_support::Vec(r.tail_e_p_axis) : ordered_json(nullptr);
     e["tail_max_e_p"] = r.tail_max_e_p >= 0.0 ? Num(r.tail_max_e_p) : ordered_json(nullptr);
     e["samples"] = r.samples;
     runs.push_back(e);
