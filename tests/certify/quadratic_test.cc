@@ -11,7 +11,9 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
 #include <cmath>
+#include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "certify/flow.h"
 #include "common/errors.h"
@@ -280,17 +282,10 @@ TEST(Remainder, PlantedLevelTooLargeIsNotInvariant) {
   EXPECT_TRUE(huge.zeta_may_vanish);
 }
 
-/// One end-to-end run of the hover (about 30 s: the search for N), shared by the tests below.
-const QuadraticCertificate& HoverCertificate() {
-  static const QuadraticCertificate c = [] {
-    const problem::Problem p = problem::LoadProblemFile("problems/hover_450_practical.yaml");
-    return VerifyQuadratic(problem::VerifyInputOf(p), QuadraticOptions{});
-  }();
-  return c;
-}
-
 TEST(QuadraticVerify, HoverAtTenMillisecondFiltersIsProvedAndNoRunLeavesIt) {
-  const QuadraticCertificate& c = HoverCertificate();
+  // One end-to-end run of the hover: about 30 s, almost all of it the search for N.
+  const problem::Problem p = problem::LoadProblemFile("problems/hover_450_practical.yaml");
+  const QuadraticCertificate c = VerifyQuadratic(problem::VerifyInputOf(p), QuadraticOptions{});
   ASSERT_EQ(c.verdict, "certified") << QuadraticSummary(c);
   EXPECT_EQ(c.strength, "proved");
   EXPECT_TRUE(c.violations.empty());
@@ -313,10 +308,24 @@ TEST(QuadraticVerify, HoverAtTenMillisecondFiltersIsProvedAndNoRunLeavesIt) {
     EXPECT_LT(s.next, s.level);
     EXPECT_GT(c.lyap.lambda * std::sqrt(s.next), 2.0 * s.G);
   }
+  // Its certificate checks (one run of the search serves both: it takes ~30 s).
+  const CheckResult ok = CheckQuadraticCertificateJson(QuadraticCertificateJson(c));
+  ASSERT_TRUE(ok.consistent) << (ok.mismatches.empty() ? "" : ok.mismatches[0]);
+  EXPECT_EQ(ok.verdict, "certified");
 }
 
-TEST(QuadraticVerify, CertificateIsConsistentAndPlantedFaultsAreCaught) {
-  const std::string text = QuadraticCertificateJson(HoverCertificate());
+/// The committed certificate of the hover (tests/data/quadratic, written by
+/// `quadtune verify problems/hover_450_practical.yaml --theorem quadratic`; also a fuzz seed).
+std::string CommittedHoverCertificate() {
+  std::ifstream in("tests/data/quadratic/hover_450_practical_certificate.json");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TEST(QuadraticCheck, CommittedCertificateIsConsistentAndPlantedFaultsAreCaught) {
+  const std::string text = CommittedHoverCertificate();
+  ASSERT_FALSE(text.empty());
   const CheckResult ok = CheckQuadraticCertificateJson(text);
   ASSERT_TRUE(ok.consistent) << (ok.mismatches.empty() ? "" : ok.mismatches[0]);
   EXPECT_EQ(ok.verdict, "certified");

@@ -17,7 +17,7 @@ set(_libs_problem_loader quadtune::problem)
 set(_seeds_problem_loader ${PROJECT_SOURCE_DIR}/problems ${PROJECT_SOURCE_DIR}/tests/data/bad_inputs
     ${_fuzz_dir}/corpus/problem_loader)
 set(_libs_certificate quadtune::certify)
-set(_seeds_certificate ${_fuzz_dir}/corpus/certificate)
+set(_seeds_certificate ${_fuzz_dir}/corpus/certificate ${PROJECT_SOURCE_DIR}/tests/data/quadratic)
 
 foreach(target problem_loader certificate)
   set(regressions ${_fuzz_dir}/regressions/${target})

@@ -29,3 +29,10 @@ if(TARGET quadtune)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ideal_plant_golden.sh $<TARGET_FILE:quadtune> ${PROJECT_SOURCE_DIR})
   set_tests_properties(integration.ideal_plant_golden PROPERTIES LABELS integration TIMEOUT 300)
 endif()
+quadtune_add_test(integration_quadratic_cli_test SOURCES quadratic_cli_test.cc
+  LIBS nlohmann_json::nlohmann_json LABELS integration)
+if(TARGET quadtune)
+  add_dependencies(integration_quadratic_cli_test quadtune)
+  target_compile_definitions(integration_quadratic_cli_test PRIVATE QUADTUNE_TEST_BIN="$<TARGET_FILE:quadtune>"
+    QUADTUNE_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
