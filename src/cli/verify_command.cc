@@ -53,6 +53,7 @@ int RunVerifyQuadratic(const VerifyArgs& a, const problem::Problem& p,
     ctx.err << "quadtune verify: " << cert.violations.size()
             << " VIOLATION(S): a run contradicts the proof (see refutation.violations)\n";
   }
+  WriteReportAfterRun(a.out_dir, a.no_report, ctx);
   return cert.verdict == "certified" ? kExitOk : kExitNegative;
 }
 

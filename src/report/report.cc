@@ -157,6 +157,7 @@ struct Builder {
   std::vector<const ordered_json*> rb_metrics;        // RB-SMC's in a reproduce run.
   bool tuned = false;
   bool certified_present = false;
+  bool quadratic_present = false;  // certificate_quadratic.json
   bool reproduce_run = false;
 
   Builder(const RunData& r, const ReportContext& c, std::string gp)
@@ -172,6 +173,7 @@ struct Builder {
     }
     tuned = !run.tune.is_null();
     certified_present = !run.certificate.is_null();
+    quadratic_present = !run.quadratic_certificate.is_null();
     reproduce_run = !run.reproduce.is_null();
   }
 
@@ -179,7 +181,7 @@ struct Builder {
     if (reproduce_run) return "reproduce";
     if (tuned) return "tune";
     if (!run.metrics.is_null()) return "simulate";
-    if (certified_present) return "verify";
+    if (certified_present || quadratic_present) return "verify";
     return "run";
   }
 
@@ -454,6 +456,15 @@ struct Builder {
     }
     const bool certified = certified_present && StrAt(run.certificate, "verdict") == "certified" &&
                            CertificateGainsMatch();
+    const bool quad_certified = QuadraticProved();
+    if (quadratic_present) {
+      const std::string qv = StrAt(run.quadratic_certificate, "verdict", "unknown");
+      v.items.push_back({"Quadratic certificate",
+                         qv == "certified" ? Mark::kGood : qv == "unknown" ? Mark::kBad : Mark::kInfo,
+                         qv == "certified" ? StrAt(run.quadratic_certificate, "statement")
+                                           : qv + ": " + StrAt(run.quadratic_certificate, "explanation")});
+      if (qv == "unknown") bad.push_back("a run contradicts the quadratic certificate");
+    }
     const bool class_holds = GuaranteeHolds();
     if (!run.stress.is_null() || !run.guarantee.is_null()) {
       v.question = "Can I fly these gains in the declared envelope?";
@@ -467,13 +478,20 @@ struct Builder {
     } else if (!bad.empty()) {
       v.mark = Mark::kBad;
       v.answer = "No: " + Join(bad, "; ") + (warn.empty() ? "" : "; also " + Join(warn, "; ")) +
-                 (certified_present ? "" : "; and no Theorem 1 certificate") + ".";
+                 (certified_present || quadratic_present ? "" : "; and no Theorem 1 certificate") + ".";
     } else if (!warn.empty()) {
       v.mark = Mark::kWarn;
       v.answer = "Not yet: " + Join(warn, "; ") + (certified ? "" : "; and no certificate") + ".";
-    } else if (scenario_metrics.empty() && !certified) {
+    } else if (scenario_metrics.empty() && !certified && !quad_certified) {
       v.mark = Mark::kInfo;
-      v.answer = "Unknown: the run has neither simulation results nor a certificate.";
+      v.answer = quadratic_present
+                     ? "Not proved: the quadratic certificate does not certify these gains (" +
+                           StrAt(run.quadratic_certificate, "explanation") + ")"
+                     : "Unknown: the run has neither simulation results nor a certificate.";
+    } else if (quad_certified && !certified) {
+      v.mark = Mark::kGood;
+      v.answer = std::string(scenario_metrics.empty() ? "" : "Yes: good in simulation. ") +
+                 StrAt(run.quadratic_certificate, "statement");
     } else if (certified) {
       v.mark = Mark::kGood;
       v.answer = scenario_metrics.empty()
@@ -584,6 +602,10 @@ struct Builder {
   }
 
   bool CertificateGainsMatch() const { return GainsMatch(At(run.certificate, "gains")); }
+  bool QuadraticProved() const {
+    return quadratic_present && StrAt(run.quadratic_certificate, "verdict") == "certified" &&
+           GainsMatch(At(run.quadratic_certificate, "gains"));
+  }
 
   /// Whether a run file's recorded gains ({"K1": [..], ...}) are problem.yaml's (true when
   /// either is missing: nothing to contradict).
@@ -1196,6 +1218,48 @@ struct Builder {
         AddFigure(s, f);
       }
     }
+    doc.sections.push_back(std::move(s));
+  }
+
+  void QuadraticCertificateSection() {
+    if (!quadratic_present) return;
+    const ordered_json& c = run.quadratic_certificate;
+    Section s{"quadratic-certificate", "Quadratic certificate (V = |N z|^2 on the 23 error states)", {}};
+    const std::string v = StrAt(c, "verdict", "unknown");
+    s.Paragraph("Verdict: " + std::string(v == "certified" ? "PROVED" : v == "unknown" ? "UNKNOWN" : "NOT CERTIFIED") +
+                ". " + (v == "certified" ? StrAt(c, "statement") : Capitalised(StrAt(c, "explanation"))));
+    if (!GainsMatch(At(c, "gains"))) {
+      s.Paragraph("Caution: the gains of certificate_quadratic.json differ from the gains of "
+                  "problem.yaml; this certificate is about other gains.");
+    }
+    const ordered_json& l = At(c, "lyapunov");
+    auto num = [&](const ordered_json& j, const char* key) { return Opt(NumAt(j, key), ""); };
+    Table t{"quadratic-constants", "What is proved", {"Quantity", "Value", "Meaning"}, {}, ""};
+    t.rows.push_back({C("lambda [1/s]"), C(num(l, "lambda")), C("decay rate of V on the linear part (Q2), proved")});
+    t.rows.push_back({C("rho"), C(num(l, "rho")), C("proved bound on |N^-1 - M|")});
+    t.rows.push_back({C("c"), C(num(c, "level")), C("invariant level: lambda sqrt(c) > 2 G(c) (Q4a)")});
+    t.rows.push_back({C("G(c)"), C(num(c, "G_level")), C("proved bound on |N g| over {V <= c} and the box (Q3)")});
+    t.rows.push_back({C("shells"), C(std::to_string(At(c, "shells").size())), C("levels crossed in bounded time (Q4b)")});
+    t.rows.push_back({C("ultimate level"), C(num(c, "ultimate_level")), C("every solution from {V <= c} enters it and stays")});
+    t.rows.push_back({C("time to it [s]"), C(num(c, "time_to_ultimate")), C("proved upper bound")});
+    t.rows.push_back({C("|e_p| on {V <= c} [m]"), C(VecText(At(c, "e_p_bound"))), C("x, y, z, for all t")});
+    t.rows.push_back({C("|e_p| ultimate [m]"), C(VecText(At(c, "e_p_ultimate_bound"))), C("x, y, z, after the time above")});
+    t.note = "docs/quadratic-certificate.md states the theorem and how each number is proved; "
+             "quadtune check-certificate re-proves (Q2) and re-checks every inequality.";
+    s.AddTable(std::move(t));
+    Table r{"quadratic-runs", "Refutation by simulation", {"Scenario", "Status", "V(z(0))", "max V", "max |e_p|_inf [m]", "after the time [m]"}, {}, ""};
+    for (const auto& run_j : At(At(c, "refutation"), "runs")) {
+      r.rows.push_back({C(StrAt(run_j, "scenario")), C(StrAt(run_j, "status")), C(num(run_j, "V0")),
+                        C(num(run_j, "max_V")), C(num(run_j, "max_e_p")), C(num(run_j, "tail_max_e_p"))});
+    }
+    const auto& violations = At(At(c, "refutation"), "violations");
+    r.note = violations.empty() ? "No run leaves what is proved."
+                                : std::to_string(violations.size()) + " violation(s): see certificate_quadratic.json";
+    s.AddTable(std::move(r));
+    std::vector<std::string> notes_q;
+    for (const auto& u : At(c, "uncovered")) notes_q.push_back("not covered: " + u.get<std::string>());
+    for (const auto& n : At(c, "notes")) notes_q.push_back(n.get<std::string>());
+    if (!notes_q.empty()) s.List(notes_q);
     doc.sections.push_back(std::move(s));
   }
 
@@ -2216,6 +2280,9 @@ struct Builder {
       all.push_back("Theorem 1 is not checked by quadtune reproduce: quadtune verify " +
                     (fs::path(run.dir) / "dob_dsc_problem.yaml").string() +
                     " checks it for the paper's gains");
+    } else if (!certified_present && quadratic_present) {
+      all.push_back("certificate.json is missing: this run holds the quadratic certificate only "
+                    "(quadtune verify without --theorem writes Theorem 1's)");
     } else if (!certified_present) {
       all.push_back("certificate.json is missing: the certificate section is left out (quadtune verify writes it)");
     }
@@ -2253,6 +2320,7 @@ struct Builder {
     GoalsSection();
     Tuning();
     Certificate();
+    QuadraticCertificateSection();
     AssuranceSection();
     Figures();
     Notes();

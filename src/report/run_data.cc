@@ -294,7 +294,8 @@ RunData LoadRun(const std::string& dir, bool simulate) {
   } else {
     r.notes.push_back("problem.yaml is missing: the problem, goals and figures cannot be shown");
   }
-  for (const char* name : {"metrics.json", "tune.json", "certificate.json"}) {
+  for (const char* name :
+       {"metrics.json", "tune.json", "certificate.json", "certificate_quadratic.json"}) {
     if (!fs::exists(d / name)) continue;
     ordered_json j = ReadJson(d / name);
     if (!j.is_object()) throw InputError((d / name).string() + ": expected a JSON object");
@@ -302,6 +303,7 @@ RunData LoadRun(const std::string& dir, bool simulate) {
     if (std::string(name) == "metrics.json") r.metrics = std::move(j);
     if (std::string(name) == "tune.json") r.tune = std::move(j);
     if (std::string(name) == "certificate.json") r.certificate = std::move(j);
+    if (std::string(name) == "certificate_quadratic.json") r.quadratic_certificate = std::move(j);
   }
   for (const char* kind : {"stress", "guarantee"}) {
     const std::string file = std::string(kind) + ".json";

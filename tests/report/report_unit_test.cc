@@ -222,6 +222,34 @@ TEST(ReportBuildTest, CertificateAloneMakesAReport) {
   EXPECT_EQ(j["verdict"]["mark"], "fail");
 }
 
+TEST(ReportBuildTest, QuadraticCertificateRunHasItsSectionAndItsVerdict) {
+  // A `verify --theorem quadratic` run directory: problem.yaml and certificate_quadratic.json
+  // (the committed certificate of the hover).
+  TempDir tmp;
+  fs::copy_file(SourceDir() / "problems" / "hover_450_practical.yaml", tmp / "problem.yaml");
+  fs::copy_file(SourceDir() / "tests" / "data" / "quadratic" / "hover_450_practical_certificate.json",
+                tmp / "certificate_quadratic.json");
+  ReportContext ctx;
+  ctx.simulate_traces = false;
+  const BuiltReport r = BuildReport(tmp.path().string(), ctx);
+  EXPECT_NE(r.markdown.find("## Quadratic certificate"), std::string::npos) << r.markdown;
+  EXPECT_NE(r.markdown.find("Verdict: PROVED"), std::string::npos);
+  EXPECT_NE(r.markdown.find("this run holds the quadratic certificate only"), std::string::npos);
+  const ordered_json j = ordered_json::parse(r.json);
+  EXPECT_EQ(j["kind"], "verify");
+  EXPECT_EQ(j["verdict"]["mark"], "pass") << j["verdict"].dump();
+  bool has_runs = false;
+  for (const auto& t : j["tables"]) has_runs = has_runs || t["id"] == "quadratic-runs";
+  EXPECT_TRUE(has_runs);
+  // The same certificate for other gains is flagged and proves nothing for problem.yaml's.
+  ordered_json other = ordered_json::parse(ReadText(tmp / "certificate_quadratic.json"));
+  other["gains"]["K1"] = {3, 3, 3};
+  WriteText(tmp / "certificate_quadratic.json", other.dump());
+  const BuiltReport r2 = BuildReport(tmp.path().string(), ctx);
+  EXPECT_NE(r2.markdown.find("differ from the gains of problem.yaml"), std::string::npos);
+  EXPECT_NE(ordered_json::parse(r2.json)["verdict"]["mark"], "pass");
+}
+
 TEST(ReportLyapunovTest, ParsesRunsAndRejectsMalformedLines) {
   const std::vector<LyapunovRun> runs = ParseLyapunovCsv(
       "# comment\nscenario,t_s,V_T,e_p_m\nnominal,0,2,0.5\nnominal,0.1,1.5,0.25\nnoise,0,3,1\n",
