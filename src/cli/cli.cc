@@ -194,6 +194,7 @@ int RunCli(int argc, const char* const* argv, std::ostream& out, std::ostream& e
   AddSimulateCommand(app, ctx);
   AddVerifyCommand(app, ctx);
   AddCheckCertificateCommand(app, ctx);
+  AddCertifyMapCommand(app, ctx);
   AddCheckCommand(app, ctx);
   AddTuneCommand(app, ctx);
   AddStressCommand(app, ctx);

@@ -35,6 +35,7 @@ void AddReportCommand(CLI::App& app, Context& ctx);
 void AddStressCommand(CLI::App& app, Context& ctx);
 void AddGuaranteeCommand(CLI::App& app, Context& ctx);
 void AddEvaluateCommand(CLI::App& app, Context& ctx);
+void AddCertifyMapCommand(CLI::App& app, Context& ctx);
 
 /// lyapunov.csv: V_T(t) and ||p - p_r||(t) of the certificate's refutation runs (for the
 /// report's V_T figure), at most 2000 rows per run, each the largest values of its stretch.

@@ -182,6 +182,7 @@ struct Builder {
     if (tuned) return "tune";
     if (!run.metrics.is_null()) return "simulate";
     if (certified_present || quadratic_present) return "verify";
+    if (!run.certify_map.is_null()) return "certify-map";
     return "run";
   }
 
@@ -1218,6 +1219,60 @@ struct Builder {
         AddFigure(s, f);
       }
     }
+    doc.sections.push_back(std::move(s));
+  }
+
+  void CertifyMapSection() {
+    if (run.certify_map.is_null()) return;
+    const ordered_json& m = run.certify_map;
+    const std::string xg = StrAt(m, "x_gain"), yg = StrAt(m, "y_gain");
+    Section s{"certify-map", "Where each theorem proves the gains (" + xg + " x " + yg + ")", {}};
+    Series both{"both prove", {}, {}, SeriesKind::kPoints, 2};
+    Series quad{"the quadratic certificate proves", {}, {}, SeriesKind::kPoints, 1};
+    Series t1{"Theorem 1 proves", {}, {}, SeriesKind::kPoints, 3};
+    Series none{"neither proves", {}, {}, SeriesKind::kPoints, 4};
+    Series own{"the problem's gains", {}, {}, SeriesKind::kPoints, 0};
+    Table t{"certify-map-points", "Every point", {xg, yg, "Theorem 1", "Quadratic certificate", "proved ultimate max |e_p,i| [m]"}, {}, ""};
+    int n1 = 0, nq = 0, total = 0;
+    for (const auto& pt : At(m, "points")) {
+      const auto x = NumAt(pt, "x"), y = NumAt(pt, "y");
+      if (!x || !y) continue;
+      // Theorem 1 proves only on interval evidence (strength "proved"); a sampled or trajectory
+      // certificate is not a proof, and is drawn as "neither proves" (the table says which).
+      const bool a = StrAt(pt, "theorem1") == "certified" && StrAt(pt, "theorem1_strength") == "proved";
+      const bool b = StrAt(pt, "quadratic") == "certified";
+      if (BoolAt(pt, "problem_gains")) {
+        own.x.push_back(*x);
+        own.y.push_back(*y);
+      } else {
+        Series& into = a && b ? both : b ? quad : a ? t1 : none;
+        into.x.push_back(*x);
+        into.y.push_back(*y);
+        n1 += a ? 1 : 0;
+        nq += b ? 1 : 0;
+        ++total;
+      }
+      t.rows.push_back({C(Fmt(*x) + (BoolAt(pt, "problem_gains") ? " (problem)" : "")), C(Fmt(*y)),
+                        C(StrAt(pt, "theorem1") + " (" + StrAt(pt, "theorem1_strength") + ")", a ? Mark::kGood : Mark::kInfo),
+                        C(StrAt(pt, "quadratic"), b ? Mark::kGood : Mark::kInfo),
+                        C(b ? Opt(NumAt(pt, "quadratic_ultimate_e_p"), "") : "-")});
+    }
+    s.Paragraph("Of " + std::to_string(total) + " grid points, Theorem 1 proves " + std::to_string(n1) +
+                " (interval evidence only: the table gives every verdict with its strength)"
+                " and the quadratic certificate proves " + std::to_string(nq) +
+                ". Each point is a full verification of the problem with both blocks set to the "
+                "point's values (quadtune verify, with and without --theorem quadratic).");
+    std::vector<Series> series;
+    for (Series* x : {&both, &quad, &t1, &none, &own}) {
+      if (!x->x.empty()) series.push_back(*x);
+    }
+    Panel pn{"verdict of each theorem", xg + " [s]", yg + " [s]", series, false, true, true, {}, {}};
+    FigureSpec f{"certify_map", "Certifiable region", "", 1, 1, 900, 600, {pn}};
+    f.caption = "Log axes. Theorem 1 in the problem's certify mode and evidence; the quadratic "
+                "certificate with the search budget of the run. A point not proved may still be "
+                "safe: both are sufficient conditions.";
+    AddFigure(s, f);
+    s.AddTable(std::move(t));
     doc.sections.push_back(std::move(s));
   }
 
@@ -2321,6 +2376,7 @@ struct Builder {
     Tuning();
     Certificate();
     QuadraticCertificateSection();
+    CertifyMapSection();
     AssuranceSection();
     Figures();
     Notes();

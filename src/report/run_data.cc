@@ -295,7 +295,8 @@ RunData LoadRun(const std::string& dir, bool simulate) {
     r.notes.push_back("problem.yaml is missing: the problem, goals and figures cannot be shown");
   }
   for (const char* name :
-       {"metrics.json", "tune.json", "certificate.json", "certificate_quadratic.json"}) {
+       {"metrics.json", "tune.json", "certificate.json", "certificate_quadratic.json",
+        "certify_map.json"}) {
     if (!fs::exists(d / name)) continue;
     ordered_json j = ReadJson(d / name);
     if (!j.is_object()) throw InputError((d / name).string() + ": expected a JSON object");
@@ -304,6 +305,7 @@ RunData LoadRun(const std::string& dir, bool simulate) {
     if (std::string(name) == "tune.json") r.tune = std::move(j);
     if (std::string(name) == "certificate.json") r.certificate = std::move(j);
     if (std::string(name) == "certificate_quadratic.json") r.quadratic_certificate = std::move(j);
+    if (std::string(name) == "certify_map.json") r.certify_map = std::move(j);
   }
   for (const char* kind : {"stress", "guarantee"}) {
     const std::string file = std::string(kind) + ".json";

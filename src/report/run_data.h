@@ -55,6 +55,7 @@ struct RunData {
   nlohmann::ordered_json certificate;  ///< null when absent.
   /// certificate_quadratic.json (verify --theorem quadratic); null when absent.
   nlohmann::ordered_json quadratic_certificate;
+  nlohmann::ordered_json certify_map;  ///< certify_map.json (quadtune certify-map); null when absent.
   /// quadtune stress / guarantee results: the run's own stress.json / guarantee.json, else
   /// those of its stress/ and guarantee/ subdirectories (`quadtune stress P --gains
   /// RUN/gains.yaml --out RUN/stress`); null when absent. `*_file` is where each was read.

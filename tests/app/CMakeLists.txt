@@ -3,3 +3,4 @@
 # falsifier against random sampling.
 quadtune_add_test(app_assurance_test SOURCES assurance_test.cc
   LIBS quadtune::app nlohmann_json::nlohmann_json)
+quadtune_add_test(app_certify_map_test SOURCES certify_map_test.cc LIBS quadtune::app)

@@ -190,7 +190,7 @@ TEST(CliUsage, UnknownSubcommandExits2) {
   TempDir cap;
   const ProcessResult r = RunQuadtune({"frobnicate", "problems/ha_park_2022.yaml"}, cap.path());
   EXPECT_TRUE(Contains(r.err, "unknown command 'frobnicate'")) << r.Describe();
-  EXPECT_TRUE(Contains(r.err, "simulate, verify, check-certificate, check, tune, stress, guarantee, evaluate, report, reproduce"))
+  EXPECT_TRUE(Contains(r.err, "simulate, verify, check-certificate, certify-map, check, tune, stress, guarantee, evaluate, report, reproduce"))
       << r.Describe();
   // After a top-level flag too.
   ExpectUsageError({"--version", "frobnicate"}, {"'frobnicate'", "quadtune --help"});
