@@ -483,6 +483,26 @@ struct Builder {
     } else if (!warn.empty()) {
       v.mark = Mark::kWarn;
       v.answer = "Not yet: " + Join(warn, "; ") + (certified ? "" : "; and no certificate") + ".";
+    } else if (scenario_metrics.empty() && !certified && !quad_certified && !run.certify_map.is_null()) {
+      int n1 = 0, nq = 0, total = 0;
+      std::string own;
+      for (const auto& pt : At(run.certify_map, "points")) {
+        const bool a = StrAt(pt, "theorem1") == "certified" && StrAt(pt, "theorem1_strength") == "proved";
+        const bool b = StrAt(pt, "quadratic") == "certified";
+        if (BoolAt(pt, "problem_gains")) {
+          own = std::string(a ? "Theorem 1 proves them" : "Theorem 1 does not prove them") +
+                (b ? ", the quadratic certificate does" : ", nor does the quadratic certificate");
+          continue;
+        }
+        n1 += a ? 1 : 0;
+        nq += b ? 1 : 0;
+        ++total;
+      }
+      v.mark = own.find("certificate does") != std::string::npos || own.find("1 proves") != std::string::npos
+                   ? Mark::kGood : Mark::kInfo;
+      v.answer = "Of " + std::to_string(total) + " grid points Theorem 1 proves " + std::to_string(n1) +
+                 " and the quadratic certificate " + std::to_string(nq) + "; for the problem's own gains " +
+                 own + ".";
     } else if (scenario_metrics.empty() && !certified && !quad_certified) {
       v.mark = Mark::kInfo;
       v.answer = quadratic_present
