@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
+#include <complex>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -136,19 +137,30 @@ Eigen::MatrixXd LinearisedErrorDynamics(const control::DobDscGains& gains,
 }
 
 Eigen::MatrixXd SolveLyapunov(const Eigen::MatrixXd& A, const Eigen::MatrixXd& Q) {
+  // Bartels-Stewart on the complex Schur form A = U T U*: with X = U* P U and C = -U* Q U,
+  // A'P + PA = -Q becomes T* X + X T = C. Column j of X T is sum_{k<=j} X_k T_kj, so
+  //   (T* + T_jj I) X_j = C_j - sum_{k<j} X_k T_kj,
+  // a lower-triangular solve per column (T* + T_jj I is nonsingular when A is Hurwitz:
+  // conj(lambda_i) + lambda_j != 0). O(n^3) instead of the O(n^6) Kronecker form.
+  using CMat = Eigen::MatrixXcd;
   const Eigen::Index n = A.rows();
-  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n, n);
-  // vec(A' P) = (I kron A') vec P, vec(P A) = (A' kron I) vec P (column-major vec).
-  Eigen::MatrixXd K = Eigen::MatrixXd::Zero(n * n, n * n);
-  for (Eigen::Index a = 0; a < n; ++a) {
-    for (Eigen::Index b = 0; b < n; ++b) {
-      K.block(a * n, b * n, n, n) += I(a, b) * A.transpose();
-      K.block(a * n, b * n, n, n) += A(b, a) * I;
-    }
+  const Eigen::ComplexSchur<Eigen::MatrixXd> schur(A);
+  if (schur.info() != Eigen::Success) {
+    return Eigen::MatrixXd::Constant(n, n, std::numeric_limits<double>::quiet_NaN());
   }
-  const Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(Q.data(), n * n);
-  const Eigen::VectorXd p = K.partialPivLu().solve(-q);
-  const Eigen::MatrixXd P = Eigen::Map<const Eigen::MatrixXd>(p.data(), n, n);
+  const CMat& U = schur.matrixU();
+  const CMat& T = schur.matrixT();
+  const CMat C = -(U.adjoint() * Q.cast<std::complex<double>>() * U);
+  const CMat Tstar = T.adjoint();
+  CMat X = CMat::Zero(n, n);
+  for (Eigen::Index j = 0; j < n; ++j) {
+    Eigen::VectorXcd rhs = C.col(j);
+    for (Eigen::Index k = 0; k < j; ++k) rhs -= X.col(k) * T(k, j);
+    CMat L = Tstar;
+    L.diagonal().array() += T(j, j);
+    X.col(j) = L.triangularView<Eigen::Lower>().solve(rhs);
+  }
+  const Eigen::MatrixXd P = (U * X * U.adjoint()).real();
   return (P + P.transpose()) / 2.0;
 }
 
@@ -328,7 +340,7 @@ void EvaluateLeaf(const control::DobDscGains& gains, const model::Airframe& airf
   Interval ball_sq(0.0);
   for (int i = 0; i < kQuadStates; ++i) {
     Aff h(0.0);
-    for (int j = i; j < kQuadStates; ++j) {
+    for (int j = 0; j < kQuadStates; ++j) {  // every entry: N need not be triangular
       if (q.N(i, j) != 0.0) h += g[static_cast<std::size_t>(j)] * q.N(i, j);
     }
     if (!h.IsValid()) return;

@@ -169,6 +169,7 @@ struct QuadraticRun {
   std::string scenario, status, message;
   bool ok = false;            ///< The run completed.
   bool start_inside = false;  ///< V(z(0)) <= c: the claim speaks about this run.
+  bool non_finite = false;    ///< Some sample's z or V is not finite (a violation when claimed).
   double V0 = 0.0;            ///< V(z(0)).
   double max_V = 0.0;         ///< max V over the samples.
   double tail_max_V = 0.0;    ///< max V over t >= time_to_ultimate (-1: no such sample).
@@ -194,7 +195,9 @@ struct QuadraticCertificate {
   double time_to_ultimate = 0.0;   ///< Sum of the shell times [s].
   Eigen::Vector3d e_p_bound = Eigen::Vector3d::Zero();           ///< On {V <= c} [m].
   Eigen::Vector3d e_p_ultimate_bound = Eigen::Vector3d::Zero();  ///< On {V <= s_J} [m].
-  std::vector<std::pair<std::string, double>> starts;  ///< Scenario, V(z(0)) (rounded up).
+  /// Scenario, V(z(0)) (rounded up and raised by 1e-9 relative for the rounding of z(0)).
+  std::vector<std::pair<std::string, double>> starts;
+  std::vector<Eigen::Matrix<double, kQuadStates, 1>> start_states;  ///< z(0) of each scenario.
   std::vector<QuadraticRun> runs;
   std::int64_t boxes = 0;            ///< Remainder boxes evaluated (all levels).
   int search_evaluations = 0;        ///< Candidates of SearchLyapunov.

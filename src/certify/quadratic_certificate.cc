@@ -35,6 +35,13 @@ using ZVec = Eigen::Matrix<double, kQuadStates, 1>;
 constexpr double kQuadRefutationRelTol = 1e-6;
 constexpr double kQuadRefutationAbsTol = 1e-9;
 
+/// z(0) is computed in double from the initial state (alpha_1, alpha_2, atan: ~1e-15 relative
+/// per coordinate), so V(z(0)) = |N z(0)|^2 is raised by 1e-9 relative before it is compared
+/// with the level: six orders above that rounding times cond(N) of the shipped problems.
+constexpr double kStartRelMargin = 1e-9;
+
+
+
 std::string Fmt(const char* format, double a, double b = 0.0, double c = 0.0, double d = 0.0) {
   char buf[512];
   std::snprintf(buf, sizeof buf, format, a, b, c, d);
@@ -78,6 +85,10 @@ double VUpper(const Eigen::MatrixXd& N, const ZVec& z) {
     v = v + Square(y);
   }
   return v.hi;
+}
+
+double StartV(const Eigen::MatrixXd& N, const ZVec& z0) {
+  return (Interval(VUpper(N, z0)) * Interval(1.0 + kStartRelMargin)).hi;
 }
 
 std::string Statement(const QuadraticCertificate& c) {
@@ -181,8 +192,9 @@ QuadraticCertificate VerifyQuadratic(const VerifyInput& input, const QuadraticOp
   }
   double V0_max = 0.0;
   for (std::size_t k = 0; k < starts.size(); ++k) {
-    const double v = proved_linear ? VUpper(c.lyap.N, starts[k]) : kInf;
+    const double v = proved_linear ? StartV(c.lyap.N, starts[k]) : kInf;
     c.starts.emplace_back(in.scenarios[k].name, v);
+    c.start_states.push_back(starts[k]);
     V0_max = std::max(V0_max, v);
   }
   const double lambda = c.lyap.lambda;
@@ -296,6 +308,7 @@ QuadraticCertificate VerifyQuadratic(const VerifyInput& input, const QuadraticOp
           const ZVec z = ErrorStateOf(in.gains, in.airframe, x, smp.r, smp.d, smp.tau_d);
           const double V = proved_linear ? (c.lyap.N * z).squaredNorm() : 0.0;
           const double ep = z.head<3>().cwiseAbs().maxCoeff();
+          if (!std::isfinite(V) || !z.allFinite()) run.non_finite = true;
           if (run.samples == 0) run.V0 = V;
           run.max_V = std::max(run.max_V, V);
           run.max_e_p = std::max(run.max_e_p, ep);
@@ -320,6 +333,10 @@ QuadraticCertificate VerifyQuadratic(const VerifyInput& input, const QuadraticOp
     };
     for (const QuadraticRun& r : c.runs) {
       if (!r.start_inside) continue;
+      if (r.non_finite) {
+        c.violations.push_back("scenario " + r.scenario +
+                               ": the error state or V is not finite at some sample of the run");
+      }
       if (!r.ok) {
         c.violations.push_back("scenario " + r.scenario + ": the run ended with " + r.status +
                                " (" + r.message + ") inside the certified region");
@@ -442,7 +459,11 @@ std::string QuadraticCertificateJson(const QuadraticCertificate& c) {
   j["e_p_bound"] = json_support::Vec(c.e_p_bound);
   j["e_p_ultimate_bound"] = json_support::Vec(c.e_p_ultimate_bound);
   ordered_json starts = ordered_json::array();
-  for (const auto& [name, v] : c.starts) starts.push_back({{"scenario", name}, {"V0", Num(v)}});
+  for (std::size_t k = 0; k < c.starts.size(); ++k) {
+    ordered_json z0 = ordered_json::array();
+    for (int i = 0; i < kQuadStates; ++i) z0.push_back(Num(c.start_states[k][i]));
+    starts.push_back({{"scenario", c.starts[k].first}, {"V0", Num(c.starts[k].second)}, {"z0", z0}});
+  }
   j["starts"] = starts;
   ordered_json runs = ordered_json::array();
   for (const QuadraticRun& r : c.runs) {
@@ -550,6 +571,11 @@ CheckResult CheckQuadraticCertificateJson(const std::string& text) {
   if (level > 0.0 && !Decreasing(lambda, level, G_level)) {
     r.mismatches.push_back("level: lambda sqrt(c) > 2 G(c) does not hold for the recorded c and G(c)");
   }
+  // One-sided where the recorded number is a bound: it may not be tighter than what the
+  // recorded evidence proves (JSON round-trips doubles exactly, so no tolerance is needed).
+  auto below = [&](const std::string& key, double recorded, double recomputed) {
+    if (!(recorded >= recomputed)) mismatch(key + " (tighter than proved)", recorded, recomputed);
+  };
   const json& shells = Get(j, "", "shells");
   if (!shells.is_array()) Malformed("shells", "expected a list");
   double s = level, t_sum = 0.0;
@@ -560,31 +586,37 @@ CheckResult CheckQuadraticCertificateJson(const std::string& text) {
     const double G = Number(Get(e, key + ".", "G"), key + ".G", nan);
     const double next = Number(Get(e, key + ".", "next"), key + ".next", nan);
     const double t = Number(Get(e, key + ".", "time"), key + ".time", nan);
-    if (!Same(sl, s)) mismatch(key + ".level", sl, s);
-    if (k == 0 && !Same(G, G_level)) mismatch(key + ".G", G, G_level);
+    // The shell must start at or above the level the previous one delivers into (its G is
+    // over {V <= sl}, which then holds every state there).
+    below(key + ".level", sl, s);
+    if (k == 0) below(key + ".G", G, G_level);
     if (!(next < sl) || !Decreasing(lambda, next, G)) {
       r.mismatches.push_back(key + ": lambda sqrt(next) > 2 G does not hold (or next >= level)");
       holds = false;
     }
     const double t_re = ShellTime(lambda, sl, next, G);
-    if (!Same(t, t_re)) mismatch(key + ".time", t, t_re);
+    below(key + ".time", t, t_re);
     t_sum = RoundUp(t_sum + t_re);
     s = next;
   }
+  QuadraticCertificate re;  // what the statement is made of, recomputed
   if (level > 0.0) {
-    if (!Same(ultimate, s)) mismatch("ultimate_level", ultimate, s);
-    if (!Same(time, t_sum)) mismatch("time_to_ultimate", time, t_sum);
+    below("ultimate_level", ultimate, s);
+    below("time_to_ultimate", time, t_sum);
     q.rho = std::isfinite(q.rho) ? q.rho : kInf;
-    const Eigen::Vector3d b = EpBound(q, level), bu = EpBound(q, s);
+    const Eigen::Vector3d b = EpBound(q, level), bu = EpBound(q, ultimate);
     const Eigen::Vector3d rec = json_support::Vector<3>(Get(j, "", "e_p_bound"), "e_p_bound");
     const Eigen::Vector3d recu =
         json_support::Vector<3>(Get(j, "", "e_p_ultimate_bound"), "e_p_ultimate_bound");
     for (int i = 0; i < 3; ++i) {
-      if (!Same(rec[i], b[i])) mismatch("e_p_bound[" + std::to_string(i) + "]", rec[i], b[i]);
-      if (!Same(recu[i], bu[i])) {
-        mismatch("e_p_ultimate_bound[" + std::to_string(i) + "]", recu[i], bu[i]);
-      }
+      below("e_p_bound[" + std::to_string(i) + "]", rec[i], b[i]);
+      below("e_p_ultimate_bound[" + std::to_string(i) + "]", recu[i], bu[i]);
     }
+    re.level = level;
+    re.ultimate_level = ultimate;
+    re.time_to_ultimate = time;
+    re.e_p_bound = rec;
+    re.e_p_ultimate_bound = recu;
   }
   const json& starts = Get(j, "", "starts");
   if (!starts.is_array()) Malformed("starts", "expected a list");
@@ -592,7 +624,17 @@ CheckResult CheckQuadraticCertificateJson(const std::string& text) {
   for (std::size_t k = 0; k < starts.size(); ++k) {
     const std::string key = "starts[" + std::to_string(k) + "]";
     const double V0 = Number(Get(starts[k], key + ".", "V0"), key + ".V0", kInf);
-    inside = inside && V0 <= level;
+    const json& z0j = Get(starts[k], key + ".", "z0");
+    if (!z0j.is_array() || z0j.size() != static_cast<std::size_t>(kQuadStates)) {
+      Malformed(key + ".z0", "expected 23 numbers");
+    }
+    ZVec z0;
+    for (int i = 0; i < kQuadStates; ++i) {
+      z0[i] = Number(z0j[static_cast<std::size_t>(i)], key + ".z0", nan);
+    }
+    const double V0_re = z0.allFinite() ? StartV(q.N, z0) : kInf;
+    below(key + ".V0", V0, V0_re);
+    inside = inside && V0 <= level && V0_re <= level;
   }
   const json& uncovered = Get(j, "", "uncovered");
   const json& refutation = Get(j, "", "refutation");
@@ -607,6 +649,14 @@ CheckResult CheckQuadraticCertificateJson(const std::string& text) {
   if (r.verdict != verdict_j.get<std::string>()) {
     r.mismatches.push_back("verdict: recorded " + verdict_j.get<std::string>() + ", recomputed " +
                            r.verdict);
+  }
+  // The statement a reader sees is the one the checked numbers make.
+  re.verdict = r.verdict;
+  const json& statement = Get(j, "", "statement");
+  if (!statement.is_string()) Malformed("statement", "expected a string");
+  if (statement.get<std::string>() != Statement(re)) {
+    r.mismatches.push_back("statement: not the text of the recorded numbers (expected \"" +
+                           Statement(re) + "\")");
   }
   r.consistent = r.mismatches.empty();
   return r;

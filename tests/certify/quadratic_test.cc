@@ -130,8 +130,8 @@ TEST(Linearisation, IsTheJacobianOfTheRatesAtZeroError) {
   EXPECT_GT(A.cwiseAbs().maxCoeff(), 10.0);  // 1/Gamma = 100 is in it
 }
 
-// The 529 x 529 Kronecker system is solved by LU with partial pivoting; its condition number
-// here is ~1e3, so the residual is ~1e-13 relative: 1e-10 leaves three orders.
+// Bartels-Stewart on the complex Schur form: backward stable, residual ~n u |A| |P| ~ 1e-14
+// relative here; 1e-10 leaves four orders.
 constexpr double kLyapunovResidualTol = 1e-10;
 
 TEST(Lyapunov, EquationIsSolvedToRoundingAndScalarCaseIsExact) {
@@ -283,7 +283,7 @@ TEST(Remainder, PlantedLevelTooLargeIsNotInvariant) {
 }
 
 TEST(QuadraticVerify, HoverAtTenMillisecondFiltersIsProvedAndNoRunLeavesIt) {
-  // One end-to-end run of the hover: about 30 s, almost all of it the search for N.
+  // One end-to-end run of the hover: about 11 s (more under a parallel ctest), almost all of it the search for N.
   const problem::Problem p = problem::LoadProblemFile("problems/hover_450_practical.yaml");
   const QuadraticCertificate c = VerifyQuadratic(problem::VerifyInputOf(p), QuadraticOptions{});
   ASSERT_EQ(c.verdict, "certified") << QuadraticSummary(c);
@@ -308,7 +308,7 @@ TEST(QuadraticVerify, HoverAtTenMillisecondFiltersIsProvedAndNoRunLeavesIt) {
     EXPECT_LT(s.next, s.level);
     EXPECT_GT(c.lyap.lambda * std::sqrt(s.next), 2.0 * s.G);
   }
-  // Its certificate checks (one run of the search serves both: it takes ~30 s).
+  // Its certificate checks (one run of the search serves both: it takes ~11 s).
   const CheckResult ok = CheckQuadraticCertificateJson(QuadraticCertificateJson(c));
   ASSERT_TRUE(ok.consistent) << (ok.mismatches.empty() ? "" : ok.mismatches[0]);
   EXPECT_EQ(ok.verdict, "certified");
@@ -361,6 +361,24 @@ TEST(QuadraticCheck, CommittedCertificateIsConsistentAndPlantedFaultsAreCaught) 
   {
     nlohmann::json t = j;  // a start outside the level
     t["starts"][0]["V0"] = j["level"].get<double>() * 2.0;
+    EXPECT_TRUE(fails(t));
+  }
+  {
+    nlohmann::json t = j;  // a start whose recorded V0 is below what its z0 gives
+    t["starts"][0]["V0"] = j["starts"][0]["V0"].get<double>() / 2.0;
+    EXPECT_TRUE(fails(t));
+  }
+  {
+    nlohmann::json t = j;  // the statement a reader sees, claiming a tighter bound
+    std::string claim = j["statement"].get<std::string>();
+    claim.replace(claim.find("enters"), 6, "enters (0.1 mm)");
+    t["statement"] = claim;
+    EXPECT_TRUE(fails(t));
+  }
+  {
+    nlohmann::json t = j;  // a shell that starts below the level the previous one delivers
+    ASSERT_GE(j["shells"].size(), 2u);
+    t["shells"][1]["level"] = j["shells"][0]["next"].get<double>() * 0.999;
     EXPECT_TRUE(fails(t));
   }
   nlohmann::json bad = j;
