@@ -181,7 +181,7 @@ struct QuadraticRun {
 };
 
 struct QuadraticCertificate {
-  std::string verdict = "not certified";  ///< "certified" or "not certified".
+  std::string verdict = "not_certified";  ///< "certified", "not_certified" or "unknown" (as Theorem 1's).
   std::string strength = "none";          ///< "proved" when certified.
   std::string problem, version;
   control::DobDscGains gains;

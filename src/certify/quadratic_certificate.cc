@@ -645,7 +645,7 @@ CheckResult CheckQuadraticCertificateJson(const std::string& text) {
   if (!require.is_boolean()) Malformed("options.require_starts", "expected true or false");
   const bool claimed = holds && lambda > 0.0 && std::isfinite(q.rho) &&
                        (inside || !require.get<bool>()) && uncovered.empty();
-  r.verdict = !claimed ? "not certified" : violations.empty() ? "certified" : "unknown";
+  r.verdict = !claimed ? "not_certified" : violations.empty() ? "certified" : "unknown";
   if (r.verdict != verdict_j.get<std::string>()) {
     r.mismatches.push_back("verdict: recorded " + verdict_j.get<std::string>() + ", recomputed " +
                            r.verdict);

@@ -396,7 +396,7 @@ TEST(QuadraticVerify, AJumpingDisturbanceIsNotCertifiedWithItsReason) {
   VerifyInput in = problem::VerifyInputOf(p);
   in.simulation.duration = 2.0;
   const QuadraticCertificate c = VerifyQuadratic(in, QuadraticOptions{});
-  EXPECT_EQ(c.verdict, "not certified");
+  EXPECT_EQ(c.verdict, "not_certified");
   EXPECT_NE(c.explanation.find("jumps"), std::string::npos) << c.explanation;
   EXPECT_TRUE(std::isinf(c.box.rates[0].hi));
 }

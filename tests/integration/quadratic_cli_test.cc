@@ -56,19 +56,19 @@ TEST(QuadraticCli, PaperProblemIsNotCertifiedWithItsReasonAndItsCertificateCheck
       work.path());
   ASSERT_TRUE(r.exited) << r.Describe();
   EXPECT_EQ(r.exit_code, 1) << r.err;
-  EXPECT_TRUE(Contains(r.out, "not certified")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "not_certified")) << r.out;
   EXPECT_TRUE(Contains(r.out, "unbounded")) << r.out;  // the 5 m start: zeta may vanish
   const fs::path file = work / "out" / "certificate_quadratic.json";
   ASSERT_TRUE(fs::exists(file));
   EXPECT_TRUE(fs::exists(work / "out" / "problem.yaml"));
   const json j = json::parse(ReadText(file));
   EXPECT_EQ(j["theorem"], "quadratic");
-  EXPECT_EQ(j["verdict"], "not certified");
+  EXPECT_EQ(j["verdict"], "not_certified");
   EXPECT_GT(j["lyapunov"]["lambda"].get<double>(), 0.0);
   const ProcessResult check = RunQuadtune({"check-certificate", file.string()}, work.path());
   ASSERT_TRUE(check.exited) << check.Describe();
   EXPECT_EQ(check.exit_code, 1) << check.err;
-  EXPECT_TRUE(Contains(check.out, "consistent; verdict not certified")) << check.out;
+  EXPECT_TRUE(Contains(check.out, "consistent; verdict not_certified")) << check.out;
 }
 
 }  // namespace
