@@ -38,7 +38,7 @@ struct RobustTuneInput {
   std::string journal_dir;                    ///< Where the rounds' journals live.
   bool resume = false;
   std::string fingerprint;                    ///< Of the whole run (problem, seed, stages).
-  const certify::CertifyOptions* certificate = nullptr;  ///< Certificate goal, if any.
+  const certify::CertificateGoal* certificate = nullptr;  ///< Certificate goal, if any.
 };
 
 struct RobustTuneResult {

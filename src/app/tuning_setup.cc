@@ -39,11 +39,19 @@ std::unique_ptr<TuningSetup> TuningSetup::Make(const problem::Problem& p, const 
     return errors;
   }());
   s->objective_ = cost::ObjectiveProblem{p.airframe, p.scenarios, p.simulation, p.metrics, p.tuning.objective};
-  // The certificate as a hard goal (tuning.certificate): the problem's certify: options in the
-  // requested mode.
+  // The certificate as a hard goal (tuning.certificate): Theorem 1 with the problem's certify:
+  // options in the requested mode, or the quadratic certificate.
   if (p.tuning.certificate) {
-    s->goal_ = p.certify;
-    s->goal_->mode = *p.tuning.certificate;
+    certify::CertificateGoal goal;
+    goal.theorem = p.tuning.certificate->theorem;
+    goal.theorem1 = p.certify;
+    goal.theorem1.mode = p.tuning.certificate->mode;
+    // The quadratic goal asks only "proved or not": the search stops at the first proving
+    // candidate, within the goal's budget (the tuned gains' certificate afterwards uses the
+    // full search of `quadtune verify --theorem quadratic`).
+    goal.quadratic.search_evaluations = p.tuning.certificate->search;
+    goal.quadratic.stop_when_proved = true;
+    s->goal_ = goal;
   }
   s->fn_ = tune::MakeProblemObjective(s->objective_, p.controller, s->space_, s->certificate_goal());
   return s;

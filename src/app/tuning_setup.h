@@ -33,7 +33,7 @@ class TuningSetup {
   const Eigen::VectorXd& x0() const { return x0_; }
   cost::ObjectiveProblem& objective() { return objective_; }
   /// The certificate goal (tuning.certificate), or null.
-  const certify::CertifyOptions* certificate_goal() const { return goal_ ? &*goal_ : nullptr; }
+  const certify::CertificateGoal* certificate_goal() const { return goal_ ? &*goal_ : nullptr; }
   const tune::ObjectiveFn& fn() const { return fn_; }
 
  private:
@@ -41,7 +41,7 @@ class TuningSetup {
   tune::SearchSpace space_;
   Eigen::VectorXd x0_;
   cost::ObjectiveProblem objective_;
-  std::optional<certify::CertifyOptions> goal_;
+  std::optional<certify::CertificateGoal> goal_;
   tune::ObjectiveFn fn_;
 };
 

@@ -7,7 +7,7 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 
 add_library(quadtune_certify STATIC options.cc theorem.cc bounds.cc lyapunov.cc suprema.cc
   certificate.cc verify.cc interval.cc region.cc enclosure.cc quadratic.cc
-  quadratic_certificate.cc)
+  quadratic_certificate.cc goal.cc)
 add_library(quadtune::certify ALIAS quadtune_certify)
 target_link_libraries(quadtune_certify PUBLIC quadtune::cost
   PRIVATE Ceres::ceres NLopt::nlopt OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)

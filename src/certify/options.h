@@ -62,4 +62,51 @@ struct CertifyOptions {
   bool operator==(const CertifyOptions&) const = default;
 };
 
+/// Options of the quadratic certificate (certify/quadratic.h, docs/quadratic-certificate.md).
+struct QuadraticOptions {
+  /// alpha = decay_fraction * (-max Re eig A): the Lyapunov equation of A + alpha I, so that
+  /// V decays at least at 2 alpha on the linearisation. In (0, 1).
+  double decay_fraction = 0.5;
+  double level_min = 1e-16;  ///< Smallest top level c tried.
+  double level_max = 1e4;    ///< Largest top level c tried.
+  int level_grid = 41;       ///< Log-grid candidates in [level_min, level_max].
+  int level_refine = 10;     ///< Log bisections between the best and the next level.
+  /// Shells: sqrt(s_{j+1}) = (2 G(s_j)/lambda) min(kappa, (1/r_j + 1)/2), r_j =
+  /// 2 G(s_j)/(lambda sqrt(s_j)) < 1, kappa > 1: every shell has a positive decrease rate,
+  /// so the time to cross it is finite.
+  double kappa = 1.1;
+  int max_shells = 400;
+  int max_boxes = 32;  ///< Branch and bound budget of one G(s) (boxes evaluated), >= 1.
+  /// Evaluations of the search for Q = diag(weights of the 8 groups of z) and the decay
+  /// fraction (pattern search on the merit below); 0 keeps Q = I and decay_fraction.
+  int search_evaluations = 1500;
+  /// One weight per error state (23) instead of one per group (8). Per state proves the
+  /// hover of problems/hover_450_practical.yaml; per group does not (ratio 1.2 at the start).
+  bool search_per_state = true;
+  /// Stop the search at the first candidate whose (floating) merit proves some level: what a
+  /// tuning hard goal needs (proved or not), not the smallest ultimate bound. The search with
+  /// a budget B is the first B candidates of every longer search, so a larger budget never
+  /// proves less.
+  bool stop_when_proved = false;
+  /// Every scenario's initial error state must lie in the proved level set (else the
+  /// scenario is uncovered and nothing is certified). False: the largest level around zero
+  /// error is proved whatever the starts; a start outside it is noted and its run is not
+  /// checked against the claim (what the proof gives for the class, e.g. the paper's 5 m start).
+  bool require_starts = true;
+  [[nodiscard]] std::vector<ValidationError> Validate(const std::string& prefix) const;
+  bool operator==(const QuadraticOptions&) const = default;
+};
+
+/// Which theorem a certificate is of.
+enum class Theorem { kTheorem1, kQuadratic };
+
+/// A certificate as a tuning hard goal (`tuning.certificate`): the gains are feasible only
+/// where the certificate of `theorem` is "certified", and its margin (CertificateMargin or
+/// QuadraticMargin) is the constraint a search moves on.
+struct CertificateGoal {
+  Theorem theorem = Theorem::kTheorem1;
+  CertifyOptions theorem1;      ///< Theorem 1: the problem's certify: options in the goal's mode.
+  QuadraticOptions quadratic;   ///< The quadratic certificate (stop_when_proved, a small search).
+};
+
 }  // namespace quadtune::certify

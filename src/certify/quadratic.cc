@@ -478,6 +478,12 @@ double ShellDescent(const std::vector<double>& levels, const std::vector<double>
   return level;
 }
 
+namespace {
+/// QuadraticMerit is below this exactly when it proves a level (it is then log(bound) - 1000,
+/// and a bound on |e_p| is far above e^-500 m; unproved merits are >= 1).
+constexpr double kProvedMerit = -500.0;
+}  // namespace
+
 double QuadraticMerit(const control::DobDscGains& gains, const model::Airframe& airframe,
                       const QuadraticLyapunov& q, const ExogenousBox& W, double lambda,
                       const QuadraticOptions& o, double V0, double* level) {
@@ -539,10 +545,12 @@ QuadraticLyapunov SearchLyapunov(const control::DobDscGains& gains, const model:
     return QuadraticMerit(gains, airframe, q, W, LambdaEstimate(q), o, V0, nullptr);
   };
   double fx = merit(x);
+  // Proved (stop_when_proved): the search ends at the first proving candidate.
+  bool done = o.stop_when_proved && fx < kProvedMerit;
   double step = 1.0;
-  while (step >= 0.125 && used < o.search_evaluations) {
+  while (!done && step >= 0.125 && used < o.search_evaluations) {
     bool improved = false;
-    for (int j = 0; j <= groups && used < o.search_evaluations; ++j) {
+    for (int j = 0; j <= groups && used < o.search_evaluations && !done; ++j) {
       for (double sign : {1.0, -1.0}) {
         Eigen::VectorXd y = x;
         y[j] += sign * step;
@@ -551,6 +559,7 @@ QuadraticLyapunov SearchLyapunov(const control::DobDscGains& gains, const model:
           x = y;
           fx = fy;
           improved = true;
+          done = o.stop_when_proved && fx < kProvedMerit;
           break;
         }
       }

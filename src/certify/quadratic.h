@@ -34,33 +34,7 @@ namespace quadtune::certify {
 inline constexpr int kQuadStates = 23;
 inline constexpr int kRateDims = 6;
 
-struct QuadraticOptions {
-  /// alpha = decay_fraction * (-max Re eig A): the Lyapunov equation of A + alpha I, so that
-  /// V decays at least at 2 alpha on the linearisation. In (0, 1).
-  double decay_fraction = 0.5;
-  double level_min = 1e-16;  ///< Smallest top level c tried.
-  double level_max = 1e4;    ///< Largest top level c tried.
-  int level_grid = 41;       ///< Log-grid candidates in [level_min, level_max].
-  int level_refine = 10;     ///< Log bisections between the best and the next level.
-  /// Shells: sqrt(s_{j+1}) = (2 G(s_j)/lambda) min(kappa, (1/r_j + 1)/2), r_j =
-  /// 2 G(s_j)/(lambda sqrt(s_j)) < 1, kappa > 1: every shell has a positive decrease rate,
-  /// so the time to cross it is finite.
-  double kappa = 1.1;
-  int max_shells = 400;
-  int max_boxes = 32;  ///< Branch and bound budget of one G(s) (boxes evaluated), >= 1.
-  /// Evaluations of the search for Q = diag(weights of the 8 groups of z) and the decay
-  /// fraction (pattern search on the merit below); 0 keeps Q = I and decay_fraction.
-  int search_evaluations = 1500;
-  /// One weight per error state (23) instead of one per group (8). Per state proves the
-  /// hover of problems/hover_450_practical.yaml; per group does not (ratio 1.2 at the start).
-  bool search_per_state = true;
-  /// Every scenario's initial error state must lie in the proved level set (else the
-  /// scenario is uncovered and nothing is certified). False: the largest level around zero
-  /// error is proved whatever the starts; a start outside it is noted and its run is not
-  /// checked against the claim (what the proof gives for the class, e.g. the paper's 5 m start).
-  bool require_starts = true;
-  [[nodiscard]] std::vector<ValidationError> Validate(const std::string& prefix) const;
-};
+// QuadraticOptions is in certify/options.h (a tuning goal carries it).
 
 /// The Lyapunov function and what is proved about its linear part.
 struct QuadraticLyapunov {
@@ -203,6 +177,10 @@ struct QuadraticCertificate {
   int search_evaluations = 0;        ///< Candidates of SearchLyapunov.
   std::vector<std::string> uncovered;  ///< Scenarios the claim does not cover (then not certified).
   std::vector<std::string> violations, notes;
+  /// Smallest 2 G(s) / (lambda sqrt(s)) over the levels s >= V(z(0)) tried (< 1 at c; +inf
+  /// when no level had a finite G or nothing was proved of the linear part). Feeds
+  /// QuadraticMargin.
+  double best_ratio = 0.0;
   std::string explanation;  ///< Why not certified, in plain words.
   std::string statement;    ///< The claim in words (certified only).
 };
@@ -212,6 +190,18 @@ struct QuadraticCertificate {
 [[nodiscard]] QuadraticCertificate VerifyQuadratic(const VerifyInput& input,
                                                    const QuadraticOptions& options);
 
+/// How far the certificate is from holding, finite and graded, for a search (a tuning hard
+/// goal, constraint -margin <= 0): >= 0 exactly when certified. By the first hypothesis that
+/// fails:
+///   - certified: -log of the ratio 2 G(c) / (lambda sqrt(c)) at c (> 0);
+///   - a level was tried with a finite G: -log of the best ratio (<= 0; capped at
+///     -kQuadRatioCap), strictly negative;
+///   - G unbounded on every level (zeta may vanish): -kQuadRatioCap - 10;
+///   - linear part Hurwitz but its decay not proved: -kQuadRatioCap - 20;
+///   - not Hurwitz: -kQuadRatioCap - 30 - min(max Re eig A [1/s], 1e3);
+///   - no finite linearisation or an unbounded rate box: -kQuadRatioCap - 2000.
+inline constexpr double kQuadRatioCap = 50.0;
+[[nodiscard]] double QuadraticMargin(const QuadraticCertificate& c);
 /// certificate_quadratic.json ("theorem": "quadratic"; A, N and M in full, so a reader can
 /// re-prove (Q2)). Non-finite numbers as null.
 [[nodiscard]] std::string QuadraticCertificateJson(const QuadraticCertificate& c);

@@ -190,6 +190,7 @@ QuadraticCertificate VerifyQuadratic(const VerifyInput& input, const QuadraticOp
       proved_linear = true;
     }
   }
+  c.best_ratio = kInf;
   double V0_max = 0.0;
   for (std::size_t k = 0; k < starts.size(); ++k) {
     const double v = proved_linear ? StartV(c.lyap.N, starts[k]) : kInf;
@@ -237,6 +238,7 @@ QuadraticCertificate VerifyQuadratic(const VerifyInput& input, const QuadraticOp
         }
       }
     }
+    c.best_ratio = pass > 0.0 ? 2.0 * pass_G / (lambda * std::sqrt(pass)) : best_ratio;
     if (pass > 0.0) {
       c.level = pass;
       c.G_level = pass_G;
@@ -381,6 +383,25 @@ QuadraticCertificate VerifyQuadratic(const VerifyInput& input, const QuadraticOp
   }
   c.statement = Statement(c);
   return c;
+}
+
+double QuadraticMargin(const QuadraticCertificate& c) {
+  const QuadraticLyapunov& q = c.lyap;
+  if (c.verdict == "certified") return std::max(0.0, -std::log(c.best_ratio));
+  // Not certified: strictly negative, graded by the first hypothesis that fails.
+  constexpr double kStrict = 1e-9;  // below 0 though a level passed (uncovered, violations)
+  bool finite_box = true;
+  for (const auto& r : c.box.rates) finite_box = finite_box && std::isfinite(r.lo) && std::isfinite(r.hi);
+  if (!finite_box || q.A.size() == 0 || !q.A.allFinite() || q.N.size() == 0 ||
+      !std::isfinite(q.spectral_abscissa)) {
+    return -kQuadRatioCap - 2000.0;
+  }
+  if (!(q.spectral_abscissa < 0.0)) {
+    return -kQuadRatioCap - 30.0 - std::min(q.spectral_abscissa, 1e3);
+  }
+  if (!(q.lambda > 0.0) || !std::isfinite(q.rho)) return -kQuadRatioCap - 20.0;
+  if (!std::isfinite(c.best_ratio)) return -kQuadRatioCap - 10.0;
+  return std::min(-kStrict, std::max(-std::log(c.best_ratio), -kQuadRatioCap));
 }
 
 std::string QuadraticCertificateJson(const QuadraticCertificate& c) {

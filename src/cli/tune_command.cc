@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "certify/certificate.h"
+#include "certify/quadratic.h"
 #include "certify/verify.h"
 #include "app/robust_tune.h"
 #include "app/json_util.h"
@@ -94,7 +95,7 @@ int RunTune(const TuneArgs& a, Context& ctx) {
   const tune::SearchSpace& space = setup->space();
   const Eigen::VectorXd& x0 = setup->x0();
   cost::ObjectiveProblem& objective = setup->objective();
-  const certify::CertifyOptions* goal = setup->certificate_goal();
+  const certify::CertificateGoal* goal = setup->certificate_goal();
   const tune::ObjectiveFn& fn = setup->fn();
 
   report::OutputDir dir(a.out_dir);
@@ -133,19 +134,26 @@ int RunTune(const TuneArgs& a, Context& ctx) {
       tune::EvaluateGains(objective, best, true, &tuned_full, goal);
   const tune::Evaluation initial_eval =
       tune::EvaluateGains(objective, p.controller, true, &initial_full, goal);
-  // The tuned gains' certificate (DOB-DSC): as `quadtune verify` would write it, in the mode of
-  // the certificate goal, else the problem's certify: mode.
+  // The tuned gains' certificates (DOB-DSC): Theorem 1 as `quadtune verify` would write it, in
+  // the mode of a Theorem 1 goal, else the problem's certify: mode; with a quadratic goal also
+  // the quadratic certificate as `quadtune verify --theorem quadratic` writes it (the full
+  // search, which proves whatever the goal's shorter search proved: it is its prefix).
   std::optional<certify::Certificate> cert;
+  std::optional<certify::QuadraticCertificate> quadratic;
   if (best.type == "dob_dsc") {
     certify::VerifyInput in = problem::VerifyInputOf(p, summary.threads);
     in.gains = best.dob_dsc;
-    if (goal != nullptr) in.options = *goal;
+    if (goal != nullptr && goal->theorem == certify::Theorem::kTheorem1) in.options = goal->theorem1;
     try {
       cert = certify::Verify(in);
+      if (goal != nullptr && goal->theorem == certify::Theorem::kQuadratic) {
+        quadratic = certify::VerifyQuadratic(in, certify::QuadraticOptions{});
+      }
     } catch (const InputError& e) {
       ctx.err << "quadtune tune: the tuned gains were not verified: " << e.what() << "\n";
     }
   }
+  const bool quadratic_goal = goal != nullptr && goal->theorem == certify::Theorem::kQuadratic;
 
   ordered_json j;
   j["problem"] = p.name;
@@ -162,17 +170,29 @@ int RunTune(const TuneArgs& a, Context& ctx) {
   j["best_cost"] = Num(summary.best_cost);
   j["initial_cost"] = Num(initial_eval.cost);
   j["feasible"] = summary.feasible;
-  // certified: the tuned gains' certificate verdict (certificate.json); null for a law
-  // Theorem 1 does not cover.
-  j["certified"] = cert ? ordered_json(cert->verdict == "certified") : ordered_json();
+  // certified: the verdict of the goal's certificate (certificate_quadratic.json for a quadratic
+  // goal, else certificate.json); null for a law neither theorem covers.
+  j["certified"] = quadratic_goal ? (quadratic ? ordered_json(quadratic->verdict == "certified") : ordered_json())
+                   : cert         ? ordered_json(cert->verdict == "certified")
+                                  : ordered_json();
   if (cert) {
     j["certificate"] = {{"verdict", cert->verdict},
                         {"mode", std::string(certify::ToString(cert->mode))},
-                        {"goal", goal != nullptr},
+                        {"goal", goal != nullptr && !quadratic_goal},
                         {"margin", Num(certify::CertificateMargin(*cert))},
                         {"mu_0", Num(cert->theorem.mu_0)},
                         {"position_bound", Num(cert->theorem.position_bound)},
                         {"explanation", cert->explanation}};
+  }
+  if (quadratic) {
+    const bool ok = quadratic->verdict == "certified";
+    j["certificate_quadratic"] = {{"verdict", quadratic->verdict},
+                                  {"goal", true},
+                                  {"margin", Num(certify::QuadraticMargin(*quadratic))},
+                                  {"level", Num(quadratic->level)},
+                                  {"ultimate_e_p_bound", ok ? Num(quadratic->e_p_ultimate_bound.maxCoeff()) : ordered_json()},
+                                  {"time_to_ultimate", ok ? Num(quadratic->time_to_ultimate) : ordered_json()},
+                                  {"explanation", quadratic->explanation}};
   }
   j["best_gains"] = GainsJson(best);
   j["initial_gains"] = GainsJson(p.controller);
@@ -296,6 +316,7 @@ int RunTune(const TuneArgs& a, Context& ctx) {
     dir.Stage("certificate.json", certify::CertificateJson(*cert));
     dir.Stage("lyapunov.csv", LyapunovCsv(*cert));
   }
+  if (quadratic) dir.Stage("certificate_quadratic.json", certify::QuadraticCertificateJson(*quadratic));
   dir.Stage("gains.yaml", "# Tuned by quadtune " QUADTUNE_VERSION " from " + p.source_file +
                               "\n" + problem::SaveGainsString(best));
   dir.Stage("metrics.json", report::MetricsJson(p.name, best.type, runs));
@@ -338,10 +359,15 @@ int RunTune(const TuneArgs& a, Context& ctx) {
   }
   if (cert) {
     ctx.out << "  certificate (" << certify::ToString(cert->mode) << "): " << cert->verdict
-            << (goal != nullptr ? " (a hard goal)" : "") << "; " << cert->explanation << "\n";
+            << (goal != nullptr && !quadratic_goal ? " (a hard goal)" : "") << "; "
+            << cert->explanation << "\n";
+  }
+  if (quadratic) {
+    ctx.out << "  quadratic certificate (a hard goal): " << certify::QuadraticSummary(*quadratic);
   }
   ctx.out << "wrote " << dir.File("tune.json") << ", " << dir.File("gains.yaml")
-          << (cert ? ", " + dir.File("certificate.json") : std::string()) << "\n";
+          << (cert ? ", " + dir.File("certificate.json") : std::string())
+          << (quadratic ? ", " + dir.File("certificate_quadratic.json") : std::string()) << "\n";
   WriteReportAfterRun(a.out_dir, a.no_report, ctx);
   // Exit code 1 (a negative answer, as verify's "not certified"): no evaluated point met every
   // hard goal; the files still hold the least-violating point and say so.

@@ -1,5 +1,5 @@
 // quadtune verify PROBLEM [--gains FILE] [--theorem theorem1|quadratic] [--mode strict|paper]
-//                         [--evidence trajectory|set-sampled|interval]
+//                         [--evidence trajectory|set-sampled|interval] [--any-start] [--search N]
 //                         [--out DIR] [--threads N]
 #include <algorithm>
 #include <cstdio>
@@ -24,6 +24,7 @@ struct VerifyArgs {
   std::string theorem = "theorem1";
   std::string out_dir = "out/verify";
   long long threads = 1;
+  long long search = -1;  ///< -1: the default of QuadraticOptions.
   bool no_report = false;
   bool any_start = false;
 };
@@ -37,6 +38,12 @@ int RunVerifyQuadratic(const VerifyArgs& a, const problem::Problem& p,
   }
   certify::QuadraticOptions options;
   options.require_starts = !a.any_start;
+  if (a.search != -1) {
+    if (a.search < 0 || a.search > 100000) {
+      throw InputError("--search: expected 0 .. 100000 candidates, got " + std::to_string(a.search));
+    }
+    options.search_evaluations = static_cast<int>(a.search);
+  }
   const certify::QuadraticCertificate cert = certify::VerifyQuadratic(in, options);
   report::OutputDir dir(a.out_dir);
   dir.Stage("certificate_quadratic.json", certify::QuadraticCertificateJson(cert));
@@ -66,6 +73,7 @@ int RunVerify(const VerifyArgs& a, Context& ctx) {
   certify::VerifyInput in = problem::VerifyInputOf(p, CheckedThreads(a.threads, false));
   if (a.theorem == "quadratic") return RunVerifyQuadratic(a, p, in, ctx);
   if (a.any_start) throw InputError("--any-start is an option of --theorem quadratic");
+  if (a.search != -1) throw InputError("--search is an option of --theorem quadratic");
   if (a.theorem != "theorem1") {
     throw InputError("--theorem: expected theorem1 or quadratic, got '" + a.theorem + "'");
   }
@@ -136,6 +144,9 @@ void AddVerifyCommand(CLI::App& app, Context& ctx) {
   cmd->add_flag("--any-start", args->any_start,
                "with --theorem quadratic: prove the largest level around zero error even when a "
                "scenario starts outside it (that start is noted and its run not checked)");
+  cmd->add_option("--search", args->search,
+                  "with --theorem quadratic: candidates of the search for the Lyapunov function "
+                  "(default 1500; 0 keeps Q = I; more never proves less)");
   cmd->add_option("--out", args->out_dir, "Output directory (created if missing)")
       ->capture_default_str();
   cmd->add_option("--threads", args->threads,

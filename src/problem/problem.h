@@ -41,15 +41,26 @@ struct RobustSpec {
   bool operator==(const RobustSpec&) const = default;
 };
 
+/// `tuning.certificate`: which certificate is a hard goal of the tuning.
+struct CertificateGoalSpec {
+  certify::Theorem theorem = certify::Theorem::kTheorem1;
+  certify::Mode mode = certify::Mode::kStrict;  ///< Theorem 1: strict | paper.
+  /// Quadratic: candidates of the Lyapunov search per evaluation (`certificate_search`); the
+  /// search stops at the first that proves.
+  int search = 300;
+  bool operator==(const CertificateGoalSpec&) const = default;
+};
+
 /// The optional `tuning:` section: what `quadtune tune` searches, and how.
 struct TuningSpec {
   bool present = false;
   std::vector<tune::Parameter> parameters;  ///< The search space.
   cost::ObjectiveOptions objective;         ///< Goals.
   tune::TunerOptions tuner;                 ///< Stages, starts, seed.
-  /// `certificate: strict|paper`: a hard goal -- the certificate of Theorem 1 in that mode
-  /// (the problem's certify: options otherwise), checked at every evaluation (DOB-DSC only).
-  std::optional<certify::Mode> certificate;
+  /// `certificate: strict|paper|quadratic`: a hard goal, checked at every evaluation (DOB-DSC
+  /// only) -- the certificate of Theorem 1 in that mode (the problem's certify: options
+  /// otherwise), or the quadratic certificate (docs/quadratic-certificate.md).
+  std::optional<CertificateGoalSpec> certificate;
   std::optional<RobustSpec> robust;  ///< Robust tuning over the uncertainty class.
   bool operator==(const TuningSpec&) const = default;
 };

@@ -17,7 +17,7 @@ void ReadTuning(YamlReader& r, const YAML::Node& n, const std::string& path,
                 const ControllerSpec& controller, TuningSpec* t) {
   if (!r.ExpectMap(n, path,
                    {"gains", "goals", "aggregate", "scenarios", "starts", "seed", "xtol_rel",
-                    "stages", "evaluations", "certificate", "robust"},
+                    "stages", "evaluations", "certificate", "certificate_search", "robust"},
                    {"gains", "goals"})) {
     return;
   }
@@ -131,16 +131,32 @@ void ReadTuning(YamlReader& r, const YAML::Node& n, const std::string& path,
   if (r.ReadString(n, path, "certificate", &s)) {
     if (s == "none") {
       t->certificate.reset();
-    } else if (const auto m = certify::ParseMode(s)) {
-      t->certificate = *m;
+    } else if (const auto m = certify::ParseMode(s); m || s == "quadratic") {
+      CertificateGoalSpec goal;
+      goal.theorem = m ? certify::Theorem::kTheorem1 : certify::Theorem::kQuadratic;
+      if (m) goal.mode = *m;
+      t->certificate = goal;
       if (controller.type != "dob_dsc") {
         r.Error(n["certificate"], path + ".certificate",
-                "the certificate is Theorem 1 of the DOB-DSC law; controller.type is '" +
+                "both certificates are about the DOB-DSC law; controller.type is '" +
                     controller.type + "' (use certificate: none or remove the key)");
       }
     } else {
       r.Error(n["certificate"], path + ".certificate",
-              "expected 'strict', 'paper' or 'none', got '" + s + "'");
+              "expected 'strict' or 'paper' (Theorem 1), 'quadratic' (the quadratic certificate) "
+              "or 'none', got '" + s + "'");
+    }
+  }
+  if (r.ReadInt(n, path, "certificate_search", &v)) {
+    if (!t->certificate || t->certificate->theorem != certify::Theorem::kQuadratic) {
+      r.Error(n["certificate_search"], path + ".certificate_search",
+              "certificate_search is the Lyapunov search of certificate: quadratic; this tuning "
+              "section has no such goal");
+    } else if (v < 1 || v > 100'000) {
+      r.Error(n["certificate_search"], path + ".certificate_search",
+              "expected certificate_search in [1, 100000] candidates, got " + std::to_string(v));
+    } else {
+      t->certificate->search = static_cast<int>(v);
     }
   }
   if (r.Has(n, "robust")) {
@@ -237,7 +253,11 @@ void WriteTuning(std::ostream& o, const TuningSpec& t) {
   o << "  aggregate: " << (t.objective.aggregate == cost::Aggregate::kMax ? "max" : "sum") << "\n";
   o << "  scenarios: "
     << (t.objective.over_scenarios == cost::OverScenarios::kWorst ? "worst" : "mean") << "\n";
-  if (t.certificate) o << "  certificate: " << certify::ToString(*t.certificate) << "\n";
+  if (t.certificate && t.certificate->theorem == certify::Theorem::kQuadratic) {
+    o << "  certificate: quadratic\n  certificate_search: " << t.certificate->search << "\n";
+  } else if (t.certificate) {
+    o << "  certificate: " << certify::ToString(t.certificate->mode) << "\n";
+  }
   if (t.robust) {
     o << "  robust: {members: " << t.robust->members << ", rounds: " << t.robust->rounds
       << ", stress_budget: " << t.robust->stress_budget << ", seed: " << t.robust->seed << "}\n";

@@ -374,9 +374,15 @@ struct Builder {
             break;
           }
         }
-        f.push_back({{"Theorem 1", Mark::kBad,
-                      "not certified " + how + (first.empty() ? "" : ": first failing condition " + first)},
-                     "Theorem 1 does not certify them"});
+        // Where the quadratic certificate proves the gains, Theorem 1's failure stays explained
+        // but is not the headline (Theorem 1 cannot reach practical filter constants).
+        const std::string text =
+            "not certified " + how + (first.empty() ? "" : ": first failing condition " + first);
+        if (QuadraticProved()) {
+          f.push_back({{"Theorem 1", Mark::kInfo, text + " (the quadratic certificate proves the gains)"}, ""});
+        } else {
+          f.push_back({{"Theorem 1", Mark::kBad, text}, "Theorem 1 does not certify them"});
+        }
       } else {
         f.push_back({{"Theorem 1", Mark::kWarn, "verdict unknown " + how}, "the certificate is inconclusive"});
       }
@@ -482,7 +488,7 @@ struct Builder {
                  (certified_present || quadratic_present ? "" : "; and no Theorem 1 certificate") + ".";
     } else if (!warn.empty()) {
       v.mark = Mark::kWarn;
-      v.answer = "Not yet: " + Join(warn, "; ") + (certified ? "" : "; and no certificate") + ".";
+      v.answer = "Not yet: " + Join(warn, "; ") + (certified || quad_certified ? "" : "; and no certificate") + ".";
     } else if (scenario_metrics.empty() && !certified && !quad_certified && !run.certify_map.is_null()) {
       int n1 = 0, nq = 0, total = 0;
       std::string own;

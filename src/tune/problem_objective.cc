@@ -7,8 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "certify/certificate.h"
-#include "certify/verify.h"
+#include "certify/goal.h"
 
 namespace quadtune::tune {
 
@@ -82,7 +81,7 @@ std::vector<ValidationError> StructuralBoxErrors(const control::ControllerSpec& 
 
 Evaluation EvaluateGains(const cost::ObjectiveProblem& p, const control::ControllerSpec& spec,
                          bool parallel, cost::ObjectiveResult* full,
-                         const certify::CertifyOptions* certificate) {
+                         const certify::CertificateGoal* certificate) {
   Evaluation e;
   const auto controller = control::MakeController(spec, p.airframe);
   const int n = static_cast<int>(p.scenarios.size());
@@ -123,34 +122,26 @@ Evaluation EvaluateGains(const cost::ObjectiveProblem& p, const control::Control
   if (certificate != nullptr && spec.type == "dob_dsc") {
     certify::VerifyInput in;
     in.airframe = p.airframe;
-    in.airframe.actuation = model::Actuation{};  // Theorem 1's plant (Verify() enforces it too)
     in.gains = spec.dob_dsc;
     in.simulation = p.simulation;
     in.metrics = p.metrics;
     in.scenarios = p.scenarios;
-    in.options = *certificate;
     in.threads = par ? omp_get_max_threads() : 1;
-    double margin = -certify::kMarginFloor;
-    nlohmann::json cj;
-    try {
-      const certify::Certificate cert = certify::Verify(in);
-      margin = certify::CertificateMargin(cert);
-      const certify::Condition* first = cert.theorem.FirstFailure();
-      cj = {{"verdict", cert.verdict},
-            {"margin", margin},
-            {"mu_0", std::isfinite(cert.theorem.mu_0) ? nlohmann::json(cert.theorem.mu_0) : nlohmann::json()},
-            {"position_bound", std::isfinite(cert.theorem.position_bound)
-                                   ? nlohmann::json(cert.theorem.position_bound) : nlohmann::json()},
-            {"first_failure", first != nullptr ? first->name : ""}};
-      e.pareto.push_back(std::isfinite(cert.theorem.mu_0) ? cert.theorem.mu_0 : cost::kFailurePenalty);
-      e.feasible = e.feasible && cert.verdict == "certified";
-    } catch (const std::exception& ex) {
-      // Gains verify refuses (e.g. a gain at 0): not certified, with the reason.
-      cj = {{"verdict", "not_certified"}, {"margin", margin}, {"error", ex.what()}};
-      e.pareto.push_back(cost::kFailurePenalty);
-      e.feasible = false;
+    const certify::GoalOutcome g = certify::EvaluateCertificateGoal(std::move(in), *certificate);
+    auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
+    nlohmann::json cj = {{"theorem", std::string(certify::ToString(g.theorem))},
+                         {"verdict", g.verdict},
+                         {"margin", g.margin},
+                         {"position_bound", num(g.bound)}};
+    if (g.theorem == certify::Theorem::kTheorem1) {
+      cj["mu_0"] = num(g.mu_0);
+      cj["first_failure"] = g.first_failure;
+      // The fourth Pareto objective of a Theorem 1 goal: mu_0.
+      e.pareto.push_back(std::isfinite(g.mu_0) ? g.mu_0 : cost::kFailurePenalty);
     }
-    e.constraints.push_back(-margin);
+    if (!g.error.empty()) cj["error"] = g.error;
+    e.feasible = e.feasible && g.verdict == "certified";
+    e.constraints.push_back(-g.margin);
     detail["certificate"] = cj;
   }
   e.detail = detail.dump();
@@ -160,7 +151,7 @@ Evaluation EvaluateGains(const cost::ObjectiveProblem& p, const control::Control
 
 ObjectiveFn MakeProblemObjective(const cost::ObjectiveProblem& problem,
                                  const control::ControllerSpec& base, const SearchSpace& space,
-                                 const certify::CertifyOptions* certificate) {
+                                 const certify::CertificateGoal* certificate) {
   return [&problem, base, space, certificate](const Eigen::VectorXd& x, bool parallel_ok) {
     control::ControllerSpec spec = base;
     space.Apply(x, &spec);

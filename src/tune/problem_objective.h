@@ -26,22 +26,22 @@ namespace quadtune::tune {
 /// Evaluates `problem` at gains `spec` (scenarios in parallel when `parallel`), in the form
 /// the tuner needs. Thread-safe; never throws.
 ///
-/// With `certificate` (DOB-DSC only), the certificate of Theorem 1 is a hard goal: the gains
-/// are verified as `quadtune verify` does with these options (its own runs of every scenario,
-/// suprema by the options' evidence, the (mu_2, eps) search, refutation), the constraint
-/// -CertificateMargin(certificate) <= 0 is appended after the goals' constraints, feasibility
-/// needs the verdict "certified", and mu_0 joins the Pareto objectives. The certificate's
-/// summary goes to Evaluation::detail ("certificate": verdict, margin, mu_0, position_bound,
-/// first failing condition).
+/// With `certificate` (DOB-DSC only), a certificate is a hard goal: the gains are verified as
+/// `quadtune verify` does (certify/goal.h: Theorem 1 with the goal's options, or the quadratic
+/// certificate with its search), the constraint -margin <= 0 is appended after the goals'
+/// constraints (CertificateMargin or QuadraticMargin: finite, graded, >= 0 exactly when
+/// certified), and feasibility needs the verdict "certified". A Theorem 1 goal adds mu_0 to
+/// the Pareto objectives. The summary goes to Evaluation::detail ("certificate": theorem,
+/// verdict, margin, position_bound, and for Theorem 1 mu_0 and the first failing condition).
 [[nodiscard]] Evaluation EvaluateGains(const cost::ObjectiveProblem& problem,
                                        const control::ControllerSpec& spec, bool parallel,
                                        cost::ObjectiveResult* full = nullptr,
-                                       const certify::CertifyOptions* certificate = nullptr);
+                                       const certify::CertificateGoal* certificate = nullptr);
 
 /// x -> gains -> EvaluateGains. `certificate` (optional) must outlive the function.
 [[nodiscard]] ObjectiveFn MakeProblemObjective(const cost::ObjectiveProblem& problem,
                                                const control::ControllerSpec& base,
                                                const SearchSpace& space,
-                                               const certify::CertifyOptions* certificate = nullptr);
+                                               const certify::CertificateGoal* certificate = nullptr);
 
 }  // namespace quadtune::tune

@@ -10,3 +10,4 @@ quadtune_add_test(certify_interval_test SOURCES interval_test.cc
   LIBS quadtune::certify quadtune::problem nlohmann_json::nlohmann_json)
 quadtune_add_test(certify_quadratic_test SOURCES quadratic_test.cc
   LIBS quadtune::certify quadtune::problem nlohmann_json::nlohmann_json)
+quadtune_add_test(certify_goal_test SOURCES goal_test.cc LIBS quadtune::certify quadtune::problem)

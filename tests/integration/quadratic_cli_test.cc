@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 
 #include "integration/quadtune_process.h"
@@ -36,8 +37,10 @@ TEST(QuadraticCli, BadOptionCombinationsExit2AndWriteNothing) {
       {"verify", hover, "--any-start", "--out", (work / "b").string()},
       {"verify", hover, "--theorem", "quadratic", "--mode", "paper", "--out", (work / "c").string()},
       {"verify", hover, "--theorem", "quadratic", "--evidence", "interval", "--out",
-       (work / "d").string()}};
-  const char* expect[] = {"--theorem", "--any-start", "--mode", "--mode"};
+       (work / "d").string()},
+      {"verify", hover, "--search", "10", "--out", (work / "e").string()},
+      {"verify", hover, "--theorem", "quadratic", "--search", "-3", "--out", (work / "f").string()}};
+  const char* expect[] = {"--theorem", "--any-start", "--mode", "--mode", "--search", "--search"};
   for (std::size_t i = 0; i < cases.size(); ++i) {
     const ProcessResult r = RunQuadtune(cases[i], work.path());
     ASSERT_TRUE(r.exited) << r.Describe();
@@ -69,6 +72,48 @@ TEST(QuadraticCli, PaperProblemIsNotCertifiedWithItsReasonAndItsCertificateCheck
   ASSERT_TRUE(check.exited) << check.Describe();
   EXPECT_EQ(check.exit_code, 1) << check.err;
   EXPECT_TRUE(Contains(check.out, "consistent; verdict not_certified")) << check.out;
+}
+
+// tuning.certificate: quadratic as a hard goal. From Gamma2 = 30 ms (not proved: the remainder
+// outgrows the decay at every level) the tuner must end at gains the quadratic certificate
+// proves; the initial point's record says why it was infeasible; the tuned certificate checks.
+TEST(QuadraticCli, TuningWithAQuadraticGoalEndsProvedAndItsCertificateChecks) {
+  QUADTUNE_REQUIRE_BINARY();
+  TempDir work;
+  const fs::path out = work / "out";
+  const ProcessResult r = RunQuadtune(
+      {"tune", (SourceDir() / "tests" / "data" / "tune" / "hover_quadratic_goal.yaml").string(),
+       "--quiet", "--no-report", "--threads", "1", "--out", out.string()},
+      work.path());
+  ASSERT_TRUE(r.exited) << r.Describe();
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json j = json::parse(ReadText(out / "tune.json"));
+  EXPECT_TRUE(j["feasible"].get<bool>());
+  EXPECT_TRUE(j["certified"].get<bool>());  // the goal's theorem
+  EXPECT_TRUE(j["certificate_quadratic"]["goal"].get<bool>());
+  EXPECT_FALSE(j["certificate"]["goal"].get<bool>());  // Theorem 1 is written, not the goal
+  EXPECT_GE(j["certificate_quadratic"]["margin"].get<double>(), 0.0);
+  EXPECT_LT(j["best_gains"]["Gamma2"][0].get<double>(), 0.03);
+  const json initial = [&] {
+    std::istringstream in(ReadText(out / "journal.jsonl"));
+    std::string line;
+    while (std::getline(in, line)) {
+      const json rec = json::parse(line);
+      if (rec.contains("start") && rec["start"].get<int>() == -1) return rec;
+    }
+    return json();
+  }();
+  ASSERT_FALSE(initial.is_null());
+  EXPECT_FALSE(initial["feasible"].get<bool>());
+  EXPECT_GT(initial["constraints"].back().get<double>(), 0.0);
+  EXPECT_EQ(initial["detail"]["certificate"]["theorem"], "quadratic");
+  EXPECT_EQ(initial["detail"]["certificate"]["verdict"], "not_certified");
+  const fs::path cert = out / "certificate_quadratic.json";
+  ASSERT_TRUE(fs::exists(cert));
+  EXPECT_EQ(json::parse(ReadText(cert))["verdict"], "certified");
+  const ProcessResult check = RunQuadtune({"check-certificate", cert.string()}, work.path());
+  ASSERT_TRUE(check.exited) << check.Describe();
+  EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
 }
 
 }  // namespace

@@ -701,6 +701,40 @@ TEST(ProblemTuning, NoStagesMeansTheDefaultSearch) {
   EXPECT_EQ(c.tuning.tuner, b.tuning.tuner);
 }
 
+// tuning.certificate: quadratic with its search budget loads, saves and loads back equal; the
+// budget is range-checked at full width and needs the quadratic goal; an unknown certificate
+// names the three it accepts.
+TEST(ProblemTuning, QuadraticCertificateGoalAndItsSearchBudget) {
+  const Problem a = LoadProblemString(SmokeWithout("  certificate: quadratic\n  certificate_search: 120\n"),
+                                      "smoke_quadratic.yaml");
+  ASSERT_TRUE(a.tuning.certificate.has_value());
+  EXPECT_EQ(a.tuning.certificate->theorem, certify::Theorem::kQuadratic);
+  EXPECT_EQ(a.tuning.certificate->search, 120);
+  const Problem b = LoadProblemString(SaveProblemString(a), "resaved.yaml");
+  EXPECT_EQ(b.tuning, a.tuning);
+  const Problem c = LoadProblemString(SmokeWithout("  certificate: paper\n"), "smoke_paper.yaml");
+  ASSERT_TRUE(c.tuning.certificate.has_value());
+  EXPECT_EQ(c.tuning.certificate->theorem, certify::Theorem::kTheorem1);
+  EXPECT_EQ(c.tuning.certificate->mode, certify::Mode::kPaper);
+  EXPECT_EQ(LoadProblemString(SaveProblemString(c), "resaved.yaml").tuning, c.tuning);
+  auto message = [](const std::string& text) {
+    try {
+      (void)LoadProblemString(text, "bad.yaml");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(loaded)");
+  };
+  const std::string wide = message(SmokeWithout("  certificate: quadratic\n  certificate_search: 4294967297\n"));
+  EXPECT_NE(wide.find("tuning.certificate_search"), std::string::npos) << wide;
+  EXPECT_NE(wide.find("4294967297"), std::string::npos) << wide;
+  const std::string orphan = message(SmokeWithout("  certificate: strict\n  certificate_search: 50\n"));
+  EXPECT_NE(orphan.find("no such goal"), std::string::npos) << orphan;
+  const std::string unknown = message(SmokeWithout("  certificate: lmi\n"));
+  EXPECT_NE(unknown.find("'quadratic'"), std::string::npos) << unknown;
+  EXPECT_NE(unknown.find("bad.yaml:"), std::string::npos) << unknown;
+}
+
 }  // namespace
 }  // namespace quadtune::problem
 

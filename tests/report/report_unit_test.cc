@@ -250,6 +250,32 @@ TEST(ReportBuildTest, QuadraticCertificateRunHasItsSectionAndItsVerdict) {
   EXPECT_NE(ordered_json::parse(r2.json)["verdict"]["mark"], "pass");
 }
 
+TEST(ReportBuildTest, QuadraticProofMakesTheorem1FailureInformationNotTheHeadline) {
+  // A tune run with a quadratic goal writes both certificates: Theorem 1 not certified, the
+  // quadratic certificate proved, both for problem.yaml's gains. The answer is the proof; the
+  // Theorem 1 item stays, as information.
+  TempDir tmp;
+  fs::copy_file(SourceDir() / "problems" / "hover_450_practical.yaml", tmp / "problem.yaml");
+  fs::copy_file(SourceDir() / "tests" / "data" / "quadratic" / "hover_450_practical_certificate.json",
+                tmp / "certificate_quadratic.json");
+  ordered_json t1 = Certificate("not_certified");
+  t1["gains"] = ordered_json::parse(ReadText(tmp / "certificate_quadratic.json"))["gains"];
+  WriteText(tmp / "certificate.json", t1.dump(2));
+  ReportContext ctx;
+  ctx.simulate_traces = false;
+  const ordered_json j = ordered_json::parse(BuildReport(tmp.path().string(), ctx).json);
+  EXPECT_EQ(j["verdict"]["mark"], "pass") << j["verdict"].dump();
+  bool theorem1_info = false;
+  for (const auto& it : j["verdict"]["items"]) {
+    if (it["check"] == "Theorem 1") theorem1_info = it["mark"] == "info";
+  }
+  EXPECT_TRUE(theorem1_info) << j["verdict"].dump();
+  // Without the proof the same Theorem 1 failure is the headline again.
+  fs::remove(tmp / "certificate_quadratic.json");
+  const ordered_json k = ordered_json::parse(BuildReport(tmp.path().string(), ctx).json);
+  EXPECT_EQ(k["verdict"]["mark"], "fail") << k["verdict"].dump();
+}
+
 TEST(ReportLyapunovTest, ParsesRunsAndRejectsMalformedLines) {
   const std::vector<LyapunovRun> runs = ParseLyapunovCsv(
       "# comment\nscenario,t_s,V_T,e_p_m\nnominal,0,2,0.5\nnominal,0.1,1.5,0.25\nnoise,0,3,1\n",
