@@ -85,8 +85,8 @@ struct QuadraticOptions {
   bool search_per_state = true;
   /// Stop the search at the first candidate whose (floating) merit proves some level: what a
   /// tuning hard goal needs (proved or not), not the smallest ultimate bound. The search with
-  /// a budget B is the first B candidates of every longer search, so a larger budget never
-  /// proves less.
+  /// a budget B is the first B candidates of every longer search, and its merit only improves
+  /// with the budget (the rigorous proof at the result decides the verdict).
   bool stop_when_proved = false;
   /// Every scenario's initial error state must lie in the proved level set (else the
   /// scenario is uncovered and nothing is certified). False: the largest level around zero

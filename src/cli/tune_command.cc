@@ -137,7 +137,7 @@ int RunTune(const TuneArgs& a, Context& ctx) {
   // The tuned gains' certificates (DOB-DSC): Theorem 1 as `quadtune verify` would write it, in
   // the mode of a Theorem 1 goal, else the problem's certify: mode; with a quadratic goal also
   // the quadratic certificate as `quadtune verify --theorem quadratic` writes it (the full
-  // search, which proves whatever the goal's shorter search proved: it is its prefix).
+  // search, of which the goal's search is a prefix; its verdict is the one tune.json reports).
   std::optional<certify::Certificate> cert;
   std::optional<certify::QuadraticCertificate> quadratic;
   if (best.type == "dob_dsc") {

@@ -146,7 +146,7 @@ void AddVerifyCommand(CLI::App& app, Context& ctx) {
                "scenario starts outside it (that start is noted and its run not checked)");
   cmd->add_option("--search", args->search,
                   "with --theorem quadratic: candidates of the search for the Lyapunov function "
-                  "(default 1500; 0 keeps Q = I; more never proves less)");
+                  "(default 1500; 0 keeps Q = I; a shorter search is a prefix of a longer one)");
   cmd->add_option("--out", args->out_dir, "Output directory (created if missing)")
       ->capture_default_str();
   cmd->add_option("--threads", args->threads,
