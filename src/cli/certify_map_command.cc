@@ -20,6 +20,7 @@ struct CertifyMapArgs {
   std::vector<double> x_range, y_range;
   long long grid = 4, threads = 0, search = 300;
   bool no_report = false;
+  bool force = false;  ///< --force: replace an earlier run in --out
 };
 
 int RunCertifyMapCommand(const CertifyMapArgs& a, Context& ctx) {
@@ -39,8 +40,11 @@ int RunCertifyMapCommand(const CertifyMapArgs& a, Context& ctx) {
   in.threads = CheckedThreads(a.threads);
   if (a.search < 0 || a.search > 100000) throw InputError("--search: expected 0 .. 100000");
   in.quadratic.search_evaluations = static_cast<int>(a.search);
+  report::OutputDir dir(a.out_dir, {.owns = {"certify_map.json"},
+                                    .force = a.force,
+                                    .inputs = {a.problem_file, a.gains_file},
+                                    .command = "quadtune certify-map"});
   const app::CertifyMapResult r = app::RunCertifyMap(in);
-  report::OutputDir dir(a.out_dir);
   dir.Stage("certify_map.json", app::CertifyMapJson(r));
   dir.Stage("problem.yaml", problem::SaveProblemString(in.problem));
   dir.Commit();
@@ -96,6 +100,7 @@ void AddCertifyMapCommand(CLI::App& app, Context& ctx) {
                   "Threads over the grid points (0: all cores; the map is the same for any count)")
       ->capture_default_str();
   AddNoReportFlag(cmd, &args->no_report);
+  AddForceFlag(cmd, &args->force);
   cmd->callback([&ctx, args] { ctx.action = [&ctx, args] { return RunCertifyMapCommand(*args, ctx); }; });
 }
 

@@ -163,6 +163,12 @@ void AddNoReportFlag(CLI::App* cmd, bool* no_report) {
                 "DIR writes them later)");
 }
 
+void AddForceFlag(CLI::App* cmd, bool* force) {
+  cmd->add_flag("--force", *force,
+                "Replace the files of an earlier run in --out (without it, a directory that holds "
+                "this command's results is refused)");
+}
+
 bool WriteReportAfterRun(const std::string& run_dir, bool no_report, Context& ctx) {
   if (no_report) return true;
   try {

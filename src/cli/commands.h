@@ -43,6 +43,8 @@ std::string LyapunovCsv(const certify::Certificate& cert);
 
 /// Adds `--no-report` to a command that writes a run directory.
 void AddNoReportFlag(CLI::App* cmd, bool* no_report);
+/// --force: replace the files of an earlier run in --out (report::OutputPolicy::force).
+void AddForceFlag(CLI::App* cmd, bool* force);
 
 /// After a command committed its results to `run_dir`: writes the run report (report.html,
 /// report.md with figures/, report.json) unless `no_report`, and says where it is. A report that

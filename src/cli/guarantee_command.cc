@@ -24,6 +24,7 @@ struct GuaranteeArgs {
   std::optional<long long> violations;
   std::string seed;
   bool no_report = false;
+  bool force = false;  ///< --force: replace an earlier run in --out
 };
 
 int RunGuaranteeCommand(const GuaranteeArgs& a, Context& ctx) {
@@ -39,9 +40,12 @@ int RunGuaranteeCommand(const GuaranteeArgs& a, Context& ctx) {
     in.violations = static_cast<int>(*a.violations);
   }
   in.seed = ParseSeed(a.seed);
+  report::OutputDir dir(a.out_dir, {.owns = {"guarantee.json", "worst.yaml", "metrics.json",
+                                             "nominal.yaml"},
+                                    .force = a.force,
+                                    .inputs = {a.problem_file, a.gains_file},
+                                    .command = "quadtune guarantee"});
   const app::GuaranteeResult r = app::RunGuarantee(in);
-
-  report::OutputDir dir(a.out_dir);
   dir.Stage("guarantee.json", app::GuaranteeJson(r));
   const app::GuaranteeMember& worst = r.members[static_cast<std::size_t>(r.worst)];
   const problem::Problem worst_problem = app::GuaranteeMemberProblem(in.problem, worst);
@@ -110,6 +114,7 @@ void AddGuaranteeCommand(CLI::App& app, Context& ctx) {
   cmd->add_option("--violations", args->violations, "Violations K the statement allows (default 0)");
   cmd->add_option("--seed", args->seed, "Seed of the draws (default: uncertainty.guarantee.seed)");
   AddNoReportFlag(cmd, &args->no_report);
+  AddForceFlag(cmd, &args->force);
   cmd->callback([&ctx, args] { ctx.action = [&ctx, args] { return RunGuaranteeCommand(*args, ctx); }; });
 }
 

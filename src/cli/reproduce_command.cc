@@ -32,6 +32,7 @@ struct ReproduceArgs {
   int budget = 600;
   bool quiet = false;
   bool no_report = false;
+  bool force = false;  ///< --force: replace an earlier run in --out
 };
 
 std::string F(const char* fmt, double v) {
@@ -361,7 +362,11 @@ int RunReproduce(const ReproduceArgs& a, Context& ctx) {
   md_out << "\nFiles: `reproduce.json` (every number above), `dob_dsc_*` and `rb_smc_*` (metrics, "
             "traces of the nominal and noise scenarios, resolved problems), `rb_smc_gains.yaml`.\n";
 
-  report::OutputDir dir(a.out_dir);
+  report::OutputDir dir(a.out_dir,
+                        {.owns = {"reproduce.json", "reproduce.md", "rb_smc_gains.yaml",
+                                  "dob_dsc_metrics.json", "rb_smc_metrics.json"},
+                         .force = a.force,
+                         .command = "quadtune reproduce"});
   StageRun(dir, "dob_dsc", dob, dob.controller, dob_runs);
   StageRun(dir, "rb_smc", rb, rb_spec, rb_runs);
   dir.Stage("rb_smc_gains.yaml", "# RB-SMC tuned by quadtune reproduce to DOB-DSC's steady RMSE\n" +
@@ -401,6 +406,7 @@ void AddReproduceCommand(CLI::App& app, Context& ctx) {
   cmd->add_option("--budget", args->budget, "Evaluations for tuning RB-SMC")->capture_default_str();
   cmd->add_flag("--quiet", args->quiet, "No progress output");
   AddNoReportFlag(cmd, &args->no_report);
+  AddForceFlag(cmd, &args->force);
   cmd->callback([&ctx, args] { ctx.action = [&ctx, args] { return RunReproduce(*args, ctx); }; });
 }
 

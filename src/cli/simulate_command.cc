@@ -21,6 +21,7 @@ struct SimulateArgs {
   std::string out_dir = "out/simulate";
   std::string scenario;
   bool no_report = false;
+  bool force = false;  ///< --force: replace an earlier run in --out
 };
 
 std::string Summary(const report::ScenarioMetrics& r, const std::string& trace_file) {
@@ -57,7 +58,10 @@ int RunSimulate(const SimulateArgs& a, Context& ctx) {
       control::MakeController(p.controller, p.airframe);
   const std::int64_t decimation =
       std::llround(p.output.trace_period / p.simulation.sample_period);
-  report::OutputDir dir(a.out_dir);
+  report::OutputDir dir(a.out_dir, {.owns = {"metrics.json", "trace.csv"},
+                                    .force = a.force,
+                                    .inputs = {a.problem_file, a.gains_file},
+                                    .command = "quadtune simulate"});
   std::vector<report::ScenarioMetrics> runs;
   std::string summary;
   for (std::size_t i = 0; i < chosen.size(); ++i) {
@@ -119,6 +123,7 @@ void AddSimulateCommand(CLI::App& app, Context& ctx) {
       ->capture_default_str();
   cmd->add_option("--scenario", args->scenario, "Simulate only the scenario with this name");
   AddNoReportFlag(cmd, &args->no_report);
+  AddForceFlag(cmd, &args->force);
   cmd->callback([&ctx, args] { ctx.action = [&ctx, args] { return RunSimulate(*args, ctx); }; });
 }
 

@@ -20,7 +20,7 @@ struct StressArgs {
   long long threads = 0;
   long long budget = 0;
   std::string seed;
-  bool resume = false, quiet = false, no_report = false;
+  bool resume = false, quiet = false, no_report = false, force = false;
 };
 
 int RunStressCommand(const StressArgs& a, Context& ctx) {
@@ -32,7 +32,12 @@ int RunStressCommand(const StressArgs& a, Context& ctx) {
   in.seed = ParseSeed(a.seed);
   const std::string fingerprint = app::StressFingerprint(in);  // validates --budget
 
-  report::OutputDir dir(a.out_dir);
+  report::OutputDir dir(a.out_dir, {.owns = {"stress.json", "journal.jsonl", "worst.yaml",
+                                             "metrics.json", "nominal.yaml"},
+                                    .resume = a.resume,
+                                    .force = a.force,
+                                    .inputs = {a.problem_file, a.gains_file},
+                                    .command = "quadtune stress"});
   tune::JsonlJournal journal(dir.File("journal.jsonl"), a.resume, fingerprint);
   StopOnSigint sigint;
   const app::StressResult r =
@@ -108,6 +113,7 @@ void AddStressCommand(CLI::App& app, Context& ctx) {
   cmd->add_flag("--resume", args->resume, "Continue the interrupted run in --out from its journal");
   cmd->add_flag("--quiet", args->quiet, "No progress output");
   AddNoReportFlag(cmd, &args->no_report);
+  AddForceFlag(cmd, &args->force);
   cmd->callback([&ctx, args] { ctx.action = [&ctx, args] { return RunStressCommand(*args, ctx); }; });
 }
 

@@ -39,6 +39,7 @@ struct TuneArgs {
   bool resume = false;
   bool quiet = false;
   bool no_report = false;
+  bool force = false;  ///< --force: replace an earlier run in --out
 };
 
 using app::internal::GainsJson;
@@ -98,7 +99,13 @@ int RunTune(const TuneArgs& a, Context& ctx) {
   const certify::CertificateGoal* goal = setup->certificate_goal();
   const tune::ObjectiveFn& fn = setup->fn();
 
-  report::OutputDir dir(a.out_dir);
+  report::OutputDir dir(a.out_dir,
+                        {.owns = {"tune.json", "journal.jsonl", "gains.yaml", "metrics.json",
+                                  "certificate.json", "lyapunov.csv", "certificate_quadratic.json"},
+                         .resume = a.resume,
+                         .force = a.force,
+                         .inputs = {a.problem_file, a.gains_file},
+                         .command = "quadtune tune"});
   std::ostringstream fp;
   fp << problem::SaveProblemString(p) << "seed " << options.seed << " starts " << options.starts;
   for (const auto& s : options.stages) fp << " " << s.algorithm << ":" << s.evaluations;
@@ -402,6 +409,7 @@ void AddTuneCommand(CLI::App& app, Context& ctx) {
                 "Continue the interrupted run in --out from its journal (same problem and seed)");
   cmd->add_flag("--quiet", args->quiet, "No progress output");
   AddNoReportFlag(cmd, &args->no_report);
+  AddForceFlag(cmd, &args->force);
   cmd->callback([&ctx, args] { ctx.action = [&ctx, args] { return RunTune(*args, ctx); }; });
 }
 

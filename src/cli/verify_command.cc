@@ -26,6 +26,7 @@ struct VerifyArgs {
   long long threads = 1;
   long long search = -1;  ///< -1: the default of QuadraticOptions.
   bool no_report = false;
+  bool force = false;  ///< --force: replace an earlier run in --out
   bool any_start = false;
 };
 
@@ -44,8 +45,11 @@ int RunVerifyQuadratic(const VerifyArgs& a, const problem::Problem& p,
     }
     options.search_evaluations = static_cast<int>(a.search);
   }
+  report::OutputDir dir(a.out_dir, {.owns = {"certificate_quadratic.json"},
+                                    .force = a.force,
+                                    .inputs = {a.problem_file, a.gains_file},
+                                    .command = "quadtune verify --theorem quadratic"});
   const certify::QuadraticCertificate cert = certify::VerifyQuadratic(in, options);
-  report::OutputDir dir(a.out_dir);
   dir.Stage("certificate_quadratic.json", certify::QuadraticCertificateJson(cert));
   dir.Stage("problem.yaml", problem::SaveProblemString(p));
   dir.Commit();
@@ -89,8 +93,11 @@ int RunVerify(const VerifyArgs& a, Context& ctx) {
     }
     in.options.evidence = *e;
   }
+  report::OutputDir dir(a.out_dir, {.owns = {"certificate.json", "lyapunov.csv"},
+                                    .force = a.force,
+                                    .inputs = {a.problem_file, a.gains_file},
+                                    .command = "quadtune verify"});
   const certify::Certificate cert = certify::Verify(in);
-  report::OutputDir dir(a.out_dir);
   dir.Stage("certificate.json", certify::CertificateJson(cert));
   dir.Stage("lyapunov.csv", LyapunovCsv(cert));
   dir.Stage("problem.yaml", problem::SaveProblemString(p));
@@ -128,6 +135,7 @@ void AddVerifyCommand(CLI::App& app, Context& ctx) {
   cmd->add_option("--gains", args->gains_file, "Gains file replacing the problem's gains")
       ->check(CLI::ExistingFile);
   AddNoReportFlag(cmd, &args->no_report);
+  AddForceFlag(cmd, &args->force);
   cmd->add_option("--mode", args->mode,
                   "strict (sound conditions, default) or paper (exactly (32)-(33)); overrides "
                   "the problem's certify.mode");

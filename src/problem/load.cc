@@ -1,4 +1,5 @@
 // Strict loader of problem and gains files (schema_version 1). See README "Problem files".
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -18,6 +19,26 @@ namespace quadtune::problem {
 using internal::YamlReader;
 
 namespace {
+
+/// Names become file names (trace_<scenario>.csv) and labels: letters, digits, '_', '-' and '.',
+/// at most 100, not starting with '.' or '-' (no path separators, no "..", nothing a shell or a
+/// file system treats specially). Free text belongs in `description`.
+void CheckName(YamlReader& r, const YAML::Node& map, const std::string& path, const std::string& name) {
+  constexpr std::size_t kMaxName = 100;
+  const bool charset = std::all_of(name.begin(), name.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
+           c == '-' || c == '.';
+  });
+  if (name.empty() || name.size() > kMaxName || !charset || name[0] == '.' || name[0] == '-') {
+    r.Error(map["name"], path.empty() ? "name" : path + ".name",
+            "expected a name of 1 to 100 letters, digits, '_', '-' or '.' (not starting with '.' "
+            "or '-': names become file names), got '" + [&] {
+              std::string shown;  // control characters shown as '?'
+              for (char c : name.substr(0, kMaxName)) shown += (c >= 0x20 && c != 0x7F) ? c : '?';
+              return shown + (name.size() > kMaxName ? "..." : "");
+            }() + "'");
+  }
+}
 
 constexpr double kPi = std::numbers::pi;
 
@@ -556,7 +577,7 @@ void ReadScenario(YamlReader& r, const YAML::Node& n, const std::string& path,
                     "torque_disturbance"})) {
     return;
   }
-  r.ReadString(n, path, "name", &s->name);
+  if (r.ReadString(n, path, "name", &s->name)) CheckName(r, n, path, s->name);
   if (r.Has(n, "reference")) ReadReference(r, n["reference"], path + ".reference", &s->reference);
   if (r.Has(n, "initial_state")) {
     const std::string p = path + ".initial_state";
@@ -746,7 +767,7 @@ Problem Load(const std::string& text, const std::string& file_name) {
               "unsupported schema version " + std::to_string(version) + "; this quadtune reads " +
                   std::to_string(kSchemaVersion));
     }
-    r.ReadString(root, "", "name", &p.name);
+    if (r.ReadString(root, "", "name", &p.name)) CheckName(r, root, "", p.name);
     r.ReadString(root, "", "description", &p.description);
     if (r.Has(root, "airframe")) ReadAirframe(r, root["airframe"], "airframe", &p.airframe);
     if (r.Has(root, "controller")) {

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdint>
+#include <cstdio>
 #include <cmath>
 #include <cstdlib>
 #include <set>
@@ -242,7 +244,30 @@ bool YamlReader::ReadString(const YAML::Node& map, const std::string& path, cons
     Error(n, Join(path, key), n.IsNull() ? "expected a string, got no value" : "expected a string");
     return false;
   }
-  *out = n.Scalar();
+  // Text is UTF-8: a file in another encoding is refused here, with the line, rather than
+  // loaded and failing later (the JSON writers need UTF-8).
+  const std::string& s = n.Scalar();
+  std::size_t i = 0;
+  while (i < s.size()) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    const int len = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
+    bool ok = len > 0 && i + static_cast<std::size_t>(len) <= s.size();
+    for (int k = 1; ok && k < len; ++k) ok = (static_cast<unsigned char>(s[i + k]) >> 6) == 0x2;
+    if (ok && len > 1) {  // no overlong forms, no surrogates, nothing above U+10FFFF
+      std::uint32_t cp = c & (0x7F >> len);
+      for (int k = 1; k < len; ++k) cp = (cp << 6) | (static_cast<unsigned char>(s[i + k]) & 0x3F);
+      ok = cp >= (len == 2 ? 0x80u : len == 3 ? 0x800u : 0x10000u) && cp <= 0x10FFFF &&
+           !(cp >= 0xD800 && cp <= 0xDFFF);
+    }
+    if (!ok) {
+      char buf[96];
+      std::snprintf(buf, sizeof buf, "expected UTF-8 text; byte 0x%02X at offset %zu is not", c, i);
+      Error(n, Join(path, key), buf);
+      return false;
+    }
+    i += static_cast<std::size_t>(len);
+  }
+  *out = s;
   return true;
 }
 

@@ -1,7 +1,13 @@
 #include "report/output_dir.h"
 
 #include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
 
 #include <cstdio>
 #include <filesystem>
@@ -15,24 +21,38 @@ namespace quadtune::report {
 namespace fs = std::filesystem;
 
 namespace {
-std::string TempName(const std::string& final_path) {
-  return final_path + ".tmp." + std::to_string(::getpid());
+/// Writes `content` to a new file next to `final_path` (created exclusively by mkstemp, so a
+/// planted file or link is never followed), flushed and synced; returns its name.
+std::string WriteTemp(const std::string& final_path, const std::string& content) {
+  std::string tmpl = final_path + ".tmp.XXXXXX";
+  const int fd = ::mkstemp(tmpl.data());
+  if (fd < 0) throw InputError(final_path + ": cannot write the file: " + std::strerror(errno));
+  ::fchmod(fd, 0644);  // mkstemp's 0600 is for secrets; run files are read by others
+  std::size_t done = 0;
+  bool ok = true;
+  while (ok && done < content.size()) {
+    const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    ok = n > 0;
+    if (ok) done += static_cast<std::size_t>(n);
+  }
+  ok = ok && ::fsync(fd) == 0;
+  const bool closed = ::close(fd) == 0;
+  if (!ok || !closed) {
+    ::unlink(tmpl.c_str());
+    throw InputError(final_path + ": writing the file failed (disk full?)");
+  }
+  return tmpl;
 }
 
-void WriteAndSync(const std::string& path, const std::string& content) {
-  std::FILE* f = std::fopen(path.c_str(), "wb");
-  if (f == nullptr) throw InputError(path + ": cannot write the file");
-  const bool ok = std::fwrite(content.data(), 1, content.size(), f) == content.size() &&
-                  std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0;
-  const bool closed = std::fclose(f) == 0;
-  if (!ok || !closed) {
-    std::remove(path.c_str());
-    throw InputError(path + ": writing the file failed (disk full?)");
-  }
+bool SameFile(const fs::path& a, const fs::path& b) {
+  std::error_code ec;
+  return fs::exists(a, ec) && fs::exists(b, ec) && fs::equivalent(a, b, ec) && !ec;
 }
 }  // namespace
 
-OutputDir::OutputDir(std::string path) : path_(std::move(path)) {
+OutputDir::OutputDir(std::string path, OutputPolicy policy)
+    : path_(std::move(path)), policy_(std::move(policy)) {
   std::error_code ec;
   if (!fs::exists(path_, ec)) {
     fs::create_directories(path_, ec);
@@ -41,22 +61,104 @@ OutputDir::OutputDir(std::string path) : path_(std::move(path)) {
   } else if (!fs::is_directory(path_, ec)) {
     throw InputError(path_ + ": exists and is not a directory");
   }
+  try {
+    // The lock: flock on DIR/.quadtune.lock, held until Release(). After locking, the path must
+    // still name the locked file (a run that released and removed it in between would leave us
+    // holding a lock nobody else sees): else try again.
+    const std::string lock = File(kLockFileName);
+    for (int attempt = 0; lock_fd_ < 0; ++attempt) {
+      const int fd = ::open(lock.c_str(), O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
+      if (fd < 0) {
+        throw InputError(lock + ": cannot create the lock file of the output directory: " +
+                         std::strerror(errno));
+      }
+      if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+        const int err = errno;
+        char buf[256] = {};
+        const ssize_t n = ::pread(fd, buf, sizeof buf - 1, 0);
+        ::close(fd);
+        std::string holder = n > 0 ? std::string(buf, static_cast<std::size_t>(n)) : "";
+        while (!holder.empty() && (holder.back() == '\n' || holder.back() == '\r')) holder.pop_back();
+        if (err == EWOULDBLOCK) {
+          throw InputError(path_ + ": another quadtune run is writing this directory" +
+                           (holder.empty() ? std::string() : " (" + holder + ")") +
+                           "; wait for it to end or choose another --out");
+        }
+        throw InputError(lock + ": cannot lock the output directory: " + std::strerror(err));
+      }
+      struct stat held {}, named {};
+      if (::fstat(fd, &held) == 0 && ::lstat(lock.c_str(), &named) == 0 &&
+          held.st_dev == named.st_dev && held.st_ino == named.st_ino) {
+        lock_fd_ = fd;
+        const std::string who = "pid " + std::to_string(::getpid()) +
+                                (policy_.command.empty() ? "" : ": " + policy_.command) + "\n";
+        if (::ftruncate(fd, 0) != 0 || ::pwrite(fd, who.data(), who.size(), 0) < 0) {
+          // The lock holds without its note; the note only names the holder.
+        }
+      } else {
+        ::close(fd);
+        if (attempt >= 5) throw InputError(lock + ": the lock file keeps changing; try again");
+      }
+    }
+    // Inputs: none may be a file this command writes.
+    std::vector<std::string> writes = policy_.owns;
+    writes.emplace_back("problem.yaml");
+    for (const std::string& in : policy_.inputs) {
+      for (const std::string& name : writes) {
+        if (SameFile(in, File(name))) {
+          throw InputError(path_ + ": --out would overwrite the input " + in + " (this command writes " +
+                           name + " there); choose another --out");
+        }
+      }
+    }
+    // An earlier run's files: not replaced without --force (or continued with --resume).
+    if (!created_ && !policy_.resume && !policy_.force) {
+      std::vector<std::string> present;
+      for (const std::string& name : policy_.owns) {
+        if (fs::exists(fs::symlink_status(File(name), ec))) present.push_back(name);
+      }
+      if (!present.empty()) {
+        std::string list;
+        for (const auto& n : present) list += (list.empty() ? "" : ", ") + n;
+        throw InputError(path_ + ": holds an earlier run (" + list + "); pass --force to replace "
+                         "its files, --resume to continue it (tune, stress), or choose another --out");
+      }
+    }
+  } catch (...) {
+    Release();
+    if (created_) fs::remove(path_, ec);
+    throw;
+  }
+}
+
+void OutputDir::Release() noexcept {
+  if (lock_fd_ < 0) return;
+  // Removed while still held: a run waiting on the old file sees the path change and retries.
+  std::error_code ec;
+  fs::remove(File(kLockFileName), ec);
+  ::close(lock_fd_);
+  lock_fd_ = -1;
 }
 
 OutputDir::~OutputDir() {
-  if (committed_) return;
   std::error_code ec;
-  for (const auto& [tmp, final_path] : staged_) fs::remove(tmp, ec);
-  if (created_) fs::remove(path_, ec);  // only removes it if empty
+  if (!committed_) {
+    for (const auto& [tmp, final_path] : staged_) fs::remove(tmp, ec);
+  }
+  Release();
+  if (!committed_ && created_) fs::remove(path_, ec);  // only removes it if empty
 }
 
 std::string OutputDir::File(const std::string& name) const { return (fs::path(path_) / name).string(); }
 
 void OutputDir::Stage(const std::string& name, const std::string& content) {
   const std::string final_path = File(name);
-  const std::string tmp = TempName(final_path);
-  WriteAndSync(tmp, content);
-  staged_.emplace_back(tmp, final_path);
+  for (const std::string& in : policy_.inputs) {
+    if (SameFile(in, final_path)) {
+      throw InputError(final_path + ": is an input of this run; it is not overwritten");
+    }
+  }
+  staged_.emplace_back(WriteTemp(final_path, content), final_path);
 }
 
 void OutputDir::Commit() {
@@ -132,17 +234,9 @@ void OutputDir::Commit() {
   }
   remove_backups();
   committed_ = true;
-}
-
-void WriteFileAtomically(const std::string& path, const std::string& content) {
-  const std::string tmp = TempName(path);
-  WriteAndSync(tmp, content);
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw InputError(path + ": cannot move the file into place");
-  }
+  // The run's files are in place: the directory is free for the next command (the report
+  // written after a run takes the lock again).
+  Release();
 }
 
 }  // namespace quadtune::report

@@ -320,6 +320,11 @@ RunData LoadRun(const std::string& dir, bool simulate) {
       break;
     }
   }
+  if (r.inputs.empty()) {
+    throw InputError(dir + ": not a run directory: it holds none of problem.yaml, metrics.json, "
+                           "tune.json, certificate.json, certificate_quadratic.json, "
+                           "certify_map.json, stress.json, guarantee.json, reproduce.json");
+  }
   if (!r.certificate.is_null() && fs::exists(d / "lyapunov.csv")) {
     r.lyapunov = ParseLyapunovCsv(ReadText(d / "lyapunov.csv"), (d / "lyapunov.csv").string());
     r.inputs.push_back("lyapunov.csv");

@@ -1,5 +1,8 @@
 // The certify: section of a problem file round-trips and is strict; the CLI exit codes.
+#include <unistd.h>
+
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -51,7 +54,9 @@ TEST(Cli, VerifyAndCheckCertificateExitCodes) {
   const char* bin = std::getenv("QUADTUNE_BIN");
   if (bin == nullptr) GTEST_SKIP() << "QUADTUNE_BIN not set";
   const std::string q = bin;
-  const std::string dir = ::testing::TempDir() + "/certify_cli";
+  // A directory of this process: a second verify into an earlier run's directory is refused.
+  const std::string dir = ::testing::TempDir() + "/certify_cli_" + std::to_string(::getpid());
+  std::filesystem::remove_all(dir);
   auto run = [](const std::string& cmd) {
     const int s = std::system((cmd + " > /dev/null 2>&1").c_str());
     return WIFEXITED(s) ? WEXITSTATUS(s) : -1;
@@ -61,6 +66,7 @@ TEST(Cli, VerifyAndCheckCertificateExitCodes) {
   EXPECT_EQ(run(q + " verify problems/ha_park_2022.yaml --mode loose --out " + dir), 2);
   std::ofstream(dir + "/broken.json") << "{\"verdict\": \"certified\"}";
   EXPECT_EQ(run(q + " check-certificate " + dir + "/broken.json"), 2);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -5,6 +5,10 @@
 // the controller as src/control/dob_dsc_controller.h states it (RK4 at 1 ms, the unstated
 // choices of problems/ha_park_2022.yaml; issue 2, "How you know it is right"), so they are a legitimate
 // oracle for the whole chain problem file -> loader -> closed loop -> metrics -> metrics.json.
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -269,9 +273,10 @@ TEST(CliUsage, OutputThatCannotBeMovedIntoPlaceLeavesNoNewFile) {
   TempDir work, cap;
   const fs::path out = work / "out";
   fs::create_directories(out / "metrics.json");
-  const ProcessResult r =
-      RunQuadtune({"simulate", PaperFile().string(), "--scenario", "nominal", "--out", out.string()},
-                  cap.path());
+  // --force: past the refusal of an earlier run's files, to the rename that fails.
+  const ProcessResult r = RunQuadtune(
+      {"simulate", PaperFile().string(), "--scenario", "nominal", "--force", "--out", out.string()},
+      cap.path());
   ASSERT_TRUE(r.exited) << r.Describe();
   EXPECT_EQ(r.exit_code, 2) << r.Describe();
   EXPECT_TRUE(Contains(r.err, "metrics.json")) << r.Describe();
@@ -290,9 +295,9 @@ TEST(CliUsage, OutputThatCannotBeMovedIntoPlaceRestoresTheFilesItReplaced) {
   fs::create_directories(out / "metrics.json");
   WriteText(out / "trace.csv", "old trace\n");
   WriteText(out / "problem.yaml", "old problem\n");
-  const ProcessResult r =
-      RunQuadtune({"simulate", PaperFile().string(), "--scenario", "nominal", "--out", out.string()},
-                  cap.path());
+  const ProcessResult r = RunQuadtune(
+      {"simulate", PaperFile().string(), "--scenario", "nominal", "--force", "--out", out.string()},
+      cap.path());
   ASSERT_TRUE(r.exited) << r.Describe();
   EXPECT_EQ(r.exit_code, 2) << r.Describe();
   EXPECT_TRUE(Contains(r.err, "metrics.json")) << r.Describe();
@@ -321,6 +326,80 @@ TEST(CliUsage, BadProblemLeavesAnExistingOutputDirectoryUntouched) {
   EXPECT_TRUE(Contains(r.err, "airframe.mass")) << r.Describe();
   EXPECT_EQ(ReadText(out / "metrics.json"), "{\"old\": true}\n");
   EXPECT_EQ(work.Entries({"bad.yaml"}), (std::vector<std::string>{"out", "out/metrics.json"}));
+}
+
+// A directory another run is writing is refused, naming the holder; the lock dies with its
+// holder (here the test process holds it, then lets go) and leaves no file behind.
+TEST(CliUsage, AnOutputDirectoryInUseIsRefusedAndFreedWhenItsHolderEnds) {
+  QUADTUNE_REQUIRE_BINARY();
+  TempDir work, cap;
+  const fs::path out = work / "out";
+  fs::create_directories(out);
+  const int fd = ::open((out / ".quadtune.lock").c_str(), O_RDWR | O_CREAT, 0644);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+  const std::string who = "pid 12345: quadtune tune";
+  ASSERT_EQ(::write(fd, who.data(), who.size()), static_cast<ssize_t>(who.size()));
+  const std::vector<std::string> args = {"simulate", PaperFile().string(), "--scenario", "nominal",
+                                         "--no-report", "--out", out.string()};
+  const ProcessResult busy = RunQuadtune(args, cap.path());
+  ASSERT_TRUE(busy.exited) << busy.Describe();
+  EXPECT_EQ(busy.exit_code, 2) << busy.Describe();
+  EXPECT_TRUE(Contains(busy.err, "another quadtune run")) << busy.err;
+  EXPECT_TRUE(Contains(busy.err, who)) << busy.err;
+  EXPECT_FALSE(fs::exists(out / "metrics.json"));
+  ::close(fd);  // the holder ends
+  const ProcessResult ok = RunQuadtune(args, cap.path());
+  ASSERT_TRUE(ok.exited) << ok.Describe();
+  EXPECT_EQ(ok.exit_code, 0) << ok.Describe();
+  EXPECT_FALSE(fs::exists(out / ".quadtune.lock")) << "the lock file is removed with the lock";
+}
+
+// `--out` where the input lives: an input is never overwritten (refused before the run).
+TEST(CliUsage, AnInputInsideTheOutputDirectoryIsNeverOverwritten) {
+  QUADTUNE_REQUIRE_BINARY();
+  TempDir work, cap;
+  const fs::path dir = work / "run";
+  fs::create_directories(dir);
+  const std::string original = ReadText(PaperFile());
+  WriteText(dir / "problem.yaml", original);
+  const ProcessResult r = RunQuadtune({"simulate", (dir / "problem.yaml").string(), "--scenario",
+                                       "nominal", "--force", "--out", dir.string()},
+                                      cap.path());
+  ASSERT_TRUE(r.exited) << r.Describe();
+  EXPECT_EQ(r.exit_code, 2) << r.Describe();
+  EXPECT_TRUE(Contains(r.err, "would overwrite the input")) << r.err;
+  EXPECT_EQ(ReadText(dir / "problem.yaml"), original);
+  EXPECT_EQ(work.Entries(), (std::vector<std::string>{"run", "run/problem.yaml"}));
+}
+
+// A link planted at an output name is replaced, never followed: its target is untouched.
+TEST(CliUsage, APlantedLinkAtAnOutputNameIsReplacedNotFollowed) {
+  QUADTUNE_REQUIRE_BINARY();
+  TempDir work, cap;
+  const fs::path out = work / "out", target = work / "precious.txt";
+  fs::create_directories(out);
+  WriteText(target, "keep me\n");
+  fs::create_symlink(target, out / "metrics.json");
+  const ProcessResult r = RunQuadtune(
+      {"simulate", PaperFile().string(), "--scenario", "nominal", "--no-report", "--force", "--out",
+       out.string()},
+      cap.path());
+  ASSERT_TRUE(r.exited) << r.Describe();
+  EXPECT_EQ(r.exit_code, 0) << r.Describe();
+  EXPECT_EQ(ReadText(target), "keep me\n");
+  EXPECT_FALSE(fs::is_symlink(out / "metrics.json"));
+}
+
+// `report` on a directory that holds no run is bad input, and writes nothing there.
+TEST(CliUsage, ReportOnADirectoryWithoutARunExits2) {
+  QUADTUNE_REQUIRE_BINARY();
+  TempDir work, cap;
+  const ProcessResult r = RunQuadtune({"report", work.path().string()}, cap.path());
+  ASSERT_TRUE(r.exited) << r.Describe();
+  EXPECT_EQ(r.exit_code, 2) << r.Describe();
+  EXPECT_TRUE(Contains(r.err, "not a run directory")) << r.err;
+  EXPECT_TRUE(work.Entries().empty());
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -585,11 +664,17 @@ TEST_F(CliSimulate, SameCommandTwiceGivesByteIdenticalOutputs) {
   EXPECT_EQ(ReadText(out1 / "problem.yaml"), ReadText(out2 / "problem.yaml"));
 }
 
-TEST_F(CliSimulate, RerunIntoTheSameDirectoryReplacesTheFiles) {
+TEST_F(CliSimulate, RerunIntoTheSameDirectoryNeedsForceAndThenReplacesTheFiles) {
   const fs::path out = work_ / "a" / "b" / "out";  // parents are created
   ASSERT_EQ(Run({"--scenario", "nominal"}, out).exit_code, 0);
   const std::string first = ReadText(out / "metrics.json");
-  ASSERT_EQ(Run({"--scenario", "noise"}, out).exit_code, 0);
+  // Without --force the earlier run is kept and the refusal names its files.
+  const ProcessResult refused = Run({"--scenario", "noise"}, out);
+  EXPECT_EQ(refused.exit_code, 2) << refused.Describe();
+  EXPECT_TRUE(Contains(refused.err, "metrics.json")) << refused.err;
+  EXPECT_TRUE(Contains(refused.err, "--force")) << refused.err;
+  EXPECT_EQ(ReadText(out / "metrics.json"), first);
+  ASSERT_EQ(Run({"--scenario", "noise", "--force"}, out).exit_code, 0);
   EXPECT_NE(ReadText(out / "metrics.json"), first);
   EXPECT_EQ(ReadJson(out / "metrics.json")["scenario"], "noise");
   for (const auto& e : fs::directory_iterator(out)) {
@@ -607,7 +692,8 @@ TEST_F(CliSimulate, RunThatStopsEarlyIsAResultWithItsStatus) {
   const ProcessResult r = RunQuadtune(
       {"simulate", file.string(), "--scenario", "nominal", "--out", out.string()}, capture_.path());
   ASSERT_TRUE(r.exited) << r.Describe();
-  EXPECT_NE(r.exit_code, 2) << "a run that stops is not bad input\n" << r.Describe();
+  // Exit 1: a negative answer (the run did not complete), not bad input (2).
+  EXPECT_EQ(r.exit_code, 1) << r.Describe();
   ASSERT_TRUE(fs::exists(out / "metrics.json")) << r.Describe();
   const json m = ReadJson(out / "metrics.json");
   EXPECT_EQ(m["status"], "position_error_limit") << m.dump(2);

@@ -256,8 +256,8 @@ TEST(ProblemRoundTrip, EveryFileInProblemsDirectory) {
 
 /// A valid problem that uses every kind of reference, disturbance term and option.
 constexpr const char* kEverything = R"(schema_version: 1
-name: "every kind: of \"thing\""
-description: "line one\nline two # not a comment, back\\slash, unicode: \u00e9\u00e8 \u03c0"
+name: "every_kind.of-thing"
+description: "every kind: of \"thing\"; line one\nline two # not a comment, back\\slash, unicode: \u00e9\u00e8 \u03c0"
 airframe: {mass: 1.5, inertia: [0.01, 0.012, 0.02], gravity: 9.81, arm_length: 0.2,
            lift_coefficient: 1.1e-5, drag_coefficient: 1.7e-7, rotor_speed_max: 1200}
 controller:
@@ -319,7 +319,8 @@ TEST(ProblemRoundTrip, EveryKindOfReferenceDisturbanceAndOption) {
     FAIL() << e.what();
   }
   // Spot checks that the loader read what the text says (units converted).
-  EXPECT_EQ(p.name, "every kind: of \"thing\"");
+  EXPECT_EQ(p.name, "every_kind.of-thing");
+  EXPECT_EQ(p.description.rfind("every kind: of \"thing\"; line one\n", 0), 0u) << p.description;
   EXPECT_NE(p.description.find("line one\nline two # not"), std::string::npos);
   EXPECT_EQ(p.simulation.loop, sim::LoopType::kSampled);
   EXPECT_EQ(p.simulation.integrator, sim::IntegratorType::kDopri5);
@@ -338,9 +339,12 @@ TEST(ProblemRoundTrip, EveryKindOfReferenceDisturbanceAndOption) {
 
 TEST(ProblemRoundTrip, StringsWithControlCharacters) {
   Problem p = LoadPaper();
-  p.name = "tab\there, quote \" and backslash \\ and a ' single";
-  p.description = "  leading blanks, # hash, : colon, - dash, [brackets] {braces}, &anchor *alias";
-  p.scenarios[0].name = "name: with colon";
+  // Names are restricted (ProblemLoad.NamesAreRestrictedToASafeSet); free text is the
+  // description's.
+  p.name = "dots.dashes-and_underscores.9";
+  p.description = "tab\there, quote \" and backslash \\ and a ' single; "
+                  "  leading blanks, # hash, : colon, - dash, [brackets] {braces}, &anchor *alias";
+  p.scenarios[0].name = "name.with-dots_9";
   ExpectRoundTrip(p, "strings");
 }
 
@@ -360,9 +364,51 @@ TEST(ProblemRoundTrip, EveryControlCharacterInStrings) {
   std::string all;
   for (int c = 1; c < 0x20; ++c) all += static_cast<char>(c);
   all += '\x7F';
-  p.description = "controls: " + all + " end";
-  p.scenarios[0].name = "bell\a and escape\x1B";
+  p.description = "controls: " + all + " end; bell\a and escape\x1B";
   ExpectRoundTrip(p, "control characters");
+}
+
+// Names become file names and labels: anything outside letters, digits, '_', '-', '.' (or a
+// leading '.' / '-', or more than 100) is refused at load with the key; non-UTF-8 text in any
+// string is refused with its byte.
+TEST(ProblemLoad, NamesAreRestrictedToASafeSetAndTextIsUtf8) {
+  const std::string text = SaveProblemString(LoadPaper());
+  auto message = [](const std::string& t) {
+    try {
+      (void)LoadProblemString(t, "names.yaml");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(loaded)");
+  };
+  auto with_scenario_name = [&](const std::string& name) {
+    std::string t = text;
+    const std::string key = "  - name: ";
+    const std::size_t at = t.find(key);
+    EXPECT_NE(at, std::string::npos);
+    const std::size_t end = t.find('\n', at);
+    t.replace(at, end - at, key + name);
+    return t;
+  };
+  for (const std::string& bad : std::vector<std::string>{"\"../evil\"", "\"a/b\"", "\".hidden\"", "\"-rf\"", "\"two words\"",
+                                "\"\"", std::string("\"") + std::string(101, 'x') + "\""}) {
+    const std::string m = message(with_scenario_name(bad));
+    EXPECT_NE(m.find("scenarios[0].name"), std::string::npos) << bad << ": " << m;
+    EXPECT_NE(m.find("names become file names"), std::string::npos) << m;
+  }
+  EXPECT_EQ(message(with_scenario_name("ok.name-1_b")), "(loaded)");
+  std::string t = text;
+  const std::size_t at = t.find("name: ");
+  t.insert(at + 6, "bad/");
+  EXPECT_NE(message(t).find("names.yaml:"), std::string::npos) << message(t);
+  std::string latin1 = text;
+  const std::size_t d = latin1.find("description: ");
+  ASSERT_NE(d, std::string::npos);
+  latin1.insert(d + 13, "\"caf\xE9\" #");
+  const std::string m = message(latin1);
+  EXPECT_NE(m.find("UTF-8"), std::string::npos) << m;
+  EXPECT_NE(m.find("0xE9"), std::string::npos) << m;
+  EXPECT_NE(m.find("description"), std::string::npos) << m;
 }
 
 TEST(ProblemRoundTrip, TiltLimitGivenInDecimalDegrees) {
@@ -568,9 +614,9 @@ TEST(ProblemLoad, QuotedStringsUnderCrlfAndByteOrderMarkAreClosed) {
   EXPECT_TRUE(LoadProblemString(crlf, "crlf.yaml") == plain);
   EXPECT_TRUE(LoadProblemString("\xEF\xBB\xBF" + crlf, "bom.yaml") == plain);
   std::string single = kEverything;
-  const std::string from = "name: hover", to = "name: 'it''s \"hover\"'";
-  single.replace(single.find(from), from.size(), to);
-  EXPECT_EQ(LoadProblemString(single, "single.yaml").scenarios.at(0).name, "it's \"hover\"");
+  const std::size_t from = single.find("description: "), to = single.find('\n', from);
+  single.replace(from, to - from, "description: 'it''s \"hover\"'");
+  EXPECT_EQ(LoadProblemString(single, "single.yaml").description, "it's \"hover\"");
 }
 
 TEST(ProblemLoad, DocumentStartAndEndMarkersOfTheOneDocumentAreAccepted) {

@@ -31,14 +31,17 @@ inline bool MakeSimulateRun(const fs::path& dir, const fs::path& capture) {
          Quadtune({"verify", Smoke(), "--no-report", "--out", dir.string()}, capture, 1);
 }
 
-/// tune with a small budget, then verify of the tuned gains, in `dir`.
+/// tune with a small budget, then verify of the tuned gains, in `dir` (--force: it replaces
+/// the certificate tune wrote there).
 inline bool MakeTuneRun(const fs::path& dir, const fs::path& capture, bool verify = true) {
   if (!Quadtune({"tune", Smoke(), "--budget", "60", "--quiet", "--no-report", "--out", dir.string()}, capture)) {
     return false;
   }
   if (!verify) return true;
   const ProcessResult r = RunQuadtune(
-      {"verify", Smoke(), "--no-report", "--gains", (dir / "gains.yaml").string(), "--out", dir.string()}, capture);
+      {"verify", Smoke(), "--no-report", "--force", "--gains", (dir / "gains.yaml").string(), "--out",
+       dir.string()},
+      capture);
   EXPECT_TRUE(r.exited && (r.exit_code == 0 || r.exit_code == 1)) << r.Describe();
   return r.exited && (r.exit_code == 0 || r.exit_code == 1);
 }
