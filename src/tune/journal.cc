@@ -2,6 +2,9 @@
 
 #include <unistd.h>
 
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <fstream>
 
 #include <nlohmann/json.hpp>
@@ -71,13 +74,25 @@ JsonlJournal::JsonlJournal(std::string path, bool resume, const std::string& fin
   file_ = std::fopen(path_.c_str(), resume ? "ab" : "wb");
   if (file_ == nullptr) throw InputError(path_ + ": cannot open the journal for writing");
   if (!resume) {
-    const std::string head = json{{"fingerprint", fingerprint}}.dump() + "\n";
-    std::fwrite(head.data(), 1, head.size(), file_);
-    std::fflush(file_);
+    Write(json{{"fingerprint", fingerprint}}.dump() + "\n");
   } else if (torn_ > 0) {
-    // Start on a fresh line after a torn one.
-    std::fputc('\n', file_);
-    std::fflush(file_);
+    Write("\n");  // start on a fresh line after a torn one
+  }
+}
+
+void JsonlJournal::Write(const std::string& text) {
+  // Every write is checked: a full disk stops the run at the first record it loses, with the
+  // reason, instead of being noticed at the end (or never).
+  errno = 0;
+  const bool ok = std::fwrite(text.data(), 1, text.size(), file_) == text.size() &&
+                  std::fflush(file_) == 0;
+  if (!ok) {
+    const int err = errno;
+    std::clearerr(file_);
+    throw InputError(path_ + ": writing the journal failed" +
+                     (err != 0 ? " (" + std::string(std::strerror(err)) + ")" : std::string()) +
+                     "; the run stops (what was recorded before is kept: --resume continues it "
+                     "once there is room)");
   }
 }
 
@@ -112,8 +127,7 @@ void JsonlJournal::Record(const EvaluationRecord& r) {
   j["detail"] = r.evaluation.detail.empty() ? json::object() : json::parse(r.evaluation.detail);
   const std::string line = j.dump() + "\n";
   std::lock_guard<std::mutex> lock(mutex_);
-  std::fwrite(line.data(), 1, line.size(), file_);
-  std::fflush(file_);  // one evaluation is never lost to a buffer
+  Write(line);  // flushed: one evaluation is never lost to a buffer
 }
 
 }  // namespace quadtune::tune

@@ -24,12 +24,15 @@ class JsonlJournal final : public EvaluationLog {
   JsonlJournal& operator=(const JsonlJournal&) = delete;
 
   std::optional<Evaluation> Replay(int start, int index, const Eigen::VectorXd& u) override;
+  /// Appends one record, flushed. @throws InputError when the write fails (a full disk).
   void Record(const EvaluationRecord& record) override;
 
   [[nodiscard]] int loaded() const { return static_cast<int>(records_.size()); }
   [[nodiscard]] int torn_lines() const { return torn_; }
 
  private:
+  void Write(const std::string& text);  ///< Checked write + flush; throws InputError.
+
   std::string path_;
   std::FILE* file_ = nullptr;
   std::mutex mutex_;

@@ -152,7 +152,14 @@ class StartContext {
     // Residuals are kept (in the journal too) only where the Ceres stage needs them.
     EvaluationRecord rec{start_, index_, stage_, u, e};
     if (!keep_residuals_) rec.evaluation.residuals.clear();
-    if (!replay && s_->log != nullptr) s_->log->Record(rec);
+    if (!replay && s_->log != nullptr) {
+      try {
+        s_->log->Record(rec);
+      } catch (const InputError&) {  // a failed journal write: kept, the start stops (as Replay)
+        if (error_ == nullptr) error_ = std::current_exception();
+        throw;
+      }
+    }
     rec.evaluation.residuals.clear();  // the history never holds them (memory)
     if (replay) ++result_->replayed;
     ++index_;

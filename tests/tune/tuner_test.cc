@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <mutex>
+#include <optional>
 
 #include <gtest/gtest.h>
 
@@ -195,6 +196,35 @@ TEST(TunerTest, AForeignJournalIsAnInputErrorFromParallelStarts) {
   EXPECT_THROW((void)Tune(f, Box(2, -2, 2), Eigen::Vector2d(1, 1), o, &journal, nullptr, nullptr),
                InputError);
   std::filesystem::remove_all(dir);
+}
+
+// A full disk: the journal's first write fails at once (before any evaluation), with the
+// reason; a write that fails mid-run stops the run with an InputError out of Tune, also from
+// parallel starts and from inside an NLopt callback, never a crash or a silently lost record.
+TEST(TunerTest, AFailedJournalWriteStopsTheRunWithItsReason) {
+  if (!std::filesystem::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  try {
+    JsonlJournal journal("/dev/full", false, "x");
+    ADD_FAILURE() << "the header write to /dev/full did not fail";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("writing the journal failed"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("No space left"), std::string::npos) << e.what();
+  }
+  struct FailingLog final : EvaluationLog {
+    std::atomic<int> records{0};
+    std::optional<Evaluation> Replay(int, int, const Eigen::VectorXd&) override { return std::nullopt; }
+    void Record(const EvaluationRecord&) override {
+      if (++records > 5) throw InputError("journal.jsonl: writing the journal failed (planted)");
+    }
+  };
+  const ObjectiveFn f = [](const Eigen::VectorXd& x, bool) { return Value(x.squaredNorm()); };
+  for (const char* algorithm : {"LN_COBYLA", "cmaes"}) {
+    FailingLog log;
+    TunerOptions o = Stages({{algorithm, 40}}, 2, 2);
+    EXPECT_THROW((void)Tune(f, Box(2, -2, 2), Eigen::Vector2d(1, 1), o, &log, nullptr, nullptr),
+                 InputError)
+        << algorithm;
+  }
 }
 
 }  // namespace
