@@ -63,7 +63,7 @@ case "${1:-}" in
   demo)
     install_missing
     build release
-    ./build/release/src/cli/quadtune simulate problems/ha_park_2022.yaml --out out/ha_park_2022
+    ./build/release/src/cli/quadtune simulate problems/ha_park_2022.yaml --out out/ha_park_2022 --force
     ;;
   bench)
     install_missing "${BENCH_PACKAGES[@]}"
