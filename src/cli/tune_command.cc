@@ -15,6 +15,7 @@
 #include "app/robust_tune.h"
 #include "app/json_util.h"
 #include "app/run_support.h"
+#include "app/tune_analysis.h"
 #include "app/tuning_setup.h"
 #include "cli/commands.h"
 #include "cli/progress.h"
@@ -50,36 +51,6 @@ ordered_json StageJson(const tune::StageResult& s) {
           {"evaluations", s.evaluations},
           {"termination", s.termination},
           {"best_cost", Num(s.best_cost)}};
-}
-
-/// Feasible, non-dominated evaluations on (rmse, peak torque, peak thrust[, mu_0 when the
-/// certificate is a goal]); sorted by rmse.
-std::vector<const tune::EvaluationRecord*> Pareto(const std::vector<tune::EvaluationRecord>& h) {
-  std::vector<const tune::EvaluationRecord*> front;
-  for (const auto& a : h) {
-    const std::size_t n = a.evaluation.pareto.size();
-    if (!a.evaluation.feasible || n < 3) continue;
-    bool dominated = false;
-    for (const auto& b : h) {
-      if (!b.evaluation.feasible || b.evaluation.pareto.size() != n || &a == &b) continue;
-      bool all_le = true, any_lt = false;
-      for (std::size_t k = 0; k < n; ++k) {
-        all_le = all_le && b.evaluation.pareto[k] <= a.evaluation.pareto[k];
-        any_lt = any_lt || b.evaluation.pareto[k] < a.evaluation.pareto[k];
-      }
-      if (all_le && any_lt) {
-        dominated = true;
-        break;
-      }
-    }
-    bool duplicate = false;
-    for (const auto* f : front) duplicate = duplicate || f->evaluation.pareto == a.evaluation.pareto;
-    if (!dominated && !duplicate) front.push_back(&a);
-  }
-  std::stable_sort(front.begin(), front.end(), [](const auto* a, const auto* b) {
-    return a->evaluation.pareto[0] < b->evaluation.pareto[0];
-  });
-  return front;
 }
 
 int RunTune(const TuneArgs& a, Context& ctx) {
@@ -239,43 +210,21 @@ int RunTune(const TuneArgs& a, Context& ctx) {
                       {"at_bound", x <= q.min + tol || x >= q.max - tol}});
   }
   j["parameters"] = params;
-  // Sensitivity of each goal to each tuned gain around the optimum: the change of the goal's
-  // normalised value (value/target) for a kSensitivityStep relative change of the gain,
-  // central where the box allows, one-sided at a bound; the certificate goal is left out (it
-  // is a pass/fail constraint with its own margin in "certificate").
+  // Sensitivity of each goal to each tuned gain around the optimum (app/tune_analysis.h).
   {
-    constexpr double kSensitivityStep = 0.01;  // +-1% of the gain: inside the box for any
-                                               // sensible box, large against dopri5's 1e-5.
     ordered_json rows = ordered_json::array();
-    for (int i = 0; i < space.size(); ++i) {
-      const auto& q = space.parameters()[static_cast<std::size_t>(i)];
-      const double x = summary.best_x[i];
-      const double hi = std::min(q.max, x * (1.0 + kSensitivityStep));
-      const double lo = std::max(q.min, x * (1.0 - kSensitivityStep));
-      ordered_json row = {{"parameter", q.name}, {"value", x}, {"step", kSensitivityStep}};
-      if (!(hi > lo)) {
+    for (const app::ParameterSensitivity& r :
+         app::GoalSensitivities(objective, p.controller, space, summary.best_x)) {
+      ordered_json row = {{"parameter", r.parameter}, {"value", r.value}, {"step", r.step}};
+      if (!r.evaluated) {
         row["goals"] = nullptr;
-        rows.push_back(row);
-        continue;
+      } else {
+        ordered_json g = ordered_json::array();
+        for (const auto& k : r.goals) {
+          g.push_back({{"metric", k.metric}, {"hard", k.hard}, {"per_step", Num(k.per_step)}});
+        }
+        row["goals"] = g;
       }
-      auto goals_at = [&](double v) {
-        Eigen::VectorXd xv = summary.best_x;
-        xv[i] = v;
-        control::ControllerSpec spec = p.controller;
-        space.Apply(xv, &spec);
-        cost::ObjectiveResult full;
-        (void)tune::EvaluateGains(objective, spec, true, &full);
-        return full.goals;
-      };
-      const auto up = goals_at(hi), down = goals_at(lo);
-      ordered_json g = ordered_json::array();
-      for (std::size_t k = 0; k < up.size() && k < down.size(); ++k) {
-        // Per +1% of the gain: the difference scaled from the actual (possibly one-sided) span.
-        const double per_step = (up[k].normalized - down[k].normalized) *
-                                (kSensitivityStep * x) / (hi - lo);
-        g.push_back({{"metric", up[k].metric}, {"hard", up[k].hard}, {"per_step", Num(per_step)}});
-      }
-      row["goals"] = g;
       rows.push_back(row);
     }
     j["sensitivity"] = rows;
@@ -292,7 +241,7 @@ int RunTune(const TuneArgs& a, Context& ctx) {
   }
   j["starts"] = starts;
   ordered_json pareto = ordered_json::array();
-  for (const auto* r : Pareto(summary.history)) {
+  for (const auto* r : app::ParetoFront(summary.history)) {
     control::ControllerSpec spec = p.controller;
     space.Apply(space.ToPhysical(r->u), &spec);
     pareto.push_back({{"rmse_steady", r->evaluation.pareto[0]},
@@ -305,13 +254,9 @@ int RunTune(const TuneArgs& a, Context& ctx) {
   }
   j["pareto"] = pareto;
   ordered_json convergence = ordered_json::array();
-  double best_so_far = std::numeric_limits<double>::infinity();
-  for (const auto& r : summary.history) {
-    if (r.evaluation.feasible && r.evaluation.cost < best_so_far) {
-      best_so_far = r.evaluation.cost;
-      convergence.push_back({{"start", r.start}, {"index", r.index}, {"stage", r.stage},
-                             {"best_cost", best_so_far}});
-    }
+  for (const app::ConvergencePoint& c : app::Convergence(summary.history)) {
+    convergence.push_back({{"start", c.start}, {"index", c.index}, {"stage", c.stage},
+                           {"best_cost", c.best_cost}});
   }
   j["convergence"] = convergence;
   if (robust) j["robust"] = ordered_json::parse(app::RobustRoundsJson(*robust, p.uncertainty.parameters));
