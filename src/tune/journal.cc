@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <limits>
 
 #include <nlohmann/json.hpp>
 
@@ -20,56 +21,87 @@ json Vec(const std::vector<double>& v) { return json(v); }
 json Vec(const Eigen::VectorXd& v) { return json(std::vector<double>(v.data(), v.data() + v.size())); }
 json Num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
-std::vector<double> ReadVec(const json& j) {
-  std::vector<double> v;
-  for (const auto& x : j) v.push_back(x.is_null() ? std::numeric_limits<double>::infinity() : x.get<double>());
-  return v;
-}
 }  // namespace
+
+JournalContents ParseJournal(std::istream& in, const std::string& path, const std::string& fingerprint) {
+  JournalContents out;
+  std::string line;
+  int number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    json j;
+    try {
+      j = json::parse(line);
+    } catch (const json::exception&) {
+      ++out.torn;  // a line cut short by a killed process: its evaluation is simply redone
+      continue;
+    }
+    const std::string at = path + ":" + std::to_string(number) + ": ";
+    // A line that is JSON but not a record (a value of the wrong type, a missing key, a number
+    // out of range) is a damaged or foreign file: refused with its line, never taken as
+    // something else.
+    try {
+      if (!j.is_object()) throw InputError(at + "not a journal record (expected a JSON object)");
+      if (j.contains("fingerprint")) {
+        if (!j["fingerprint"].is_string() || j["fingerprint"].get<std::string>() != fingerprint) {
+          throw InputError(at + "this journal belongs to another run (problem, seed or stages "
+                                "differ); start afresh without --resume");
+        }
+        out.header = true;
+        continue;
+      }
+      auto integer = [&](const char* key, long long lo, long long hi) {
+        const json& v = j.at(key);
+        if (!v.is_number_integer() || v.get<long long>() < lo || v.get<long long>() > hi) {
+          throw InputError(at + key + ": expected an integer in [" + std::to_string(lo) + ", " +
+                           std::to_string(hi) + "]");
+        }
+        return static_cast<int>(v.get<long long>());
+      };
+      auto numbers = [&](const char* key) {
+        const json& v = j.at(key);
+        if (!v.is_array()) throw InputError(at + key + ": expected a list of numbers");
+        std::vector<double> x;
+        for (const auto& e : v) {
+          if (!e.is_null() && !e.is_number()) throw InputError(at + key + ": expected numbers");
+          x.push_back(e.is_null() ? std::numeric_limits<double>::infinity() : e.get<double>());
+        }
+        return x;
+      };
+      EvaluationRecord r;
+      r.start = integer("start", -1, 1'000'000);
+      r.index = integer("index", 0, 2'000'000'000);
+      r.stage = integer("stage", -1, 1'000'000);
+      const std::vector<double> u = numbers("u");
+      r.u = Eigen::Map<const Eigen::VectorXd>(u.data(), static_cast<int>(u.size()));
+      Evaluation& e = r.evaluation;
+      const json& cost = j.at("cost");
+      if (!cost.is_null() && !cost.is_number()) throw InputError(at + "cost: expected a number or null");
+      e.cost = cost.is_null() ? std::numeric_limits<double>::infinity() : cost.get<double>();
+      e.constraints = numbers("constraints");
+      if (!j.at("feasible").is_boolean()) throw InputError(at + "feasible: expected true or false");
+      e.feasible = j.at("feasible").get<bool>();
+      e.residuals = numbers("residuals");
+      e.pareto = numbers("pareto");
+      if (j.contains("terms")) e.terms = numbers("terms");
+      e.detail = j.at("detail").dump();
+      out.records[{r.start, r.index}] = std::move(r);
+    } catch (const json::exception& ex) {
+      throw InputError(at + "not a journal record (" + ex.what() + ")");
+    }
+  }
+  if (!out.header) throw InputError(path + ": not a quadtune journal (no header line)");
+  return out;
+}
 
 JsonlJournal::JsonlJournal(std::string path, bool resume, const std::string& fingerprint)
     : path_(std::move(path)) {
   if (resume) {
     std::ifstream in(path_);
     if (!in) throw InputError(path_ + ": --resume needs the journal of the run to resume");
-    std::string line;
-    int number = 0;
-    bool header = false;
-    while (std::getline(in, line)) {
-      ++number;
-      json j;
-      try {
-        j = json::parse(line);
-      } catch (const json::exception&) {
-        ++torn_;  // a line cut short by a killed process: its evaluation is simply redone
-        continue;
-      }
-      if (j.contains("fingerprint")) {
-        if (j["fingerprint"].get<std::string>() != fingerprint) {
-          throw InputError(path_ + ":" + std::to_string(number) +
-                           ": this journal belongs to another run (problem, seed or stages "
-                           "differ); start afresh without --resume");
-        }
-        header = true;
-        continue;
-      }
-      EvaluationRecord r;
-      r.start = j.at("start").get<int>();
-      r.index = j.at("index").get<int>();
-      r.stage = j.at("stage").get<int>();
-      const std::vector<double> u = ReadVec(j.at("u"));
-      r.u = Eigen::Map<const Eigen::VectorXd>(u.data(), static_cast<int>(u.size()));
-      Evaluation& e = r.evaluation;
-      e.cost = j.at("cost").is_null() ? std::numeric_limits<double>::infinity() : j.at("cost").get<double>();
-      e.constraints = ReadVec(j.at("constraints"));
-      e.feasible = j.at("feasible").get<bool>();
-      e.residuals = ReadVec(j.at("residuals"));
-      e.pareto = ReadVec(j.at("pareto"));
-      if (j.contains("terms")) e.terms = ReadVec(j.at("terms"));
-      e.detail = j.at("detail").dump();
-      records_[{r.start, r.index}] = std::move(r);
-    }
-    if (!header) throw InputError(path_ + ": not a quadtune journal (no header line)");
+    JournalContents c = ParseJournal(in, path_, fingerprint);
+    records_ = std::move(c.records);
+    torn_ = c.torn;
   }
   file_ = std::fopen(path_.c_str(), resume ? "ab" : "wb");
   if (file_ == nullptr) throw InputError(path_ + ": cannot open the journal for writing");

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdio>
+#include <istream>
 #include <map>
 #include <mutex>
 #include <string>
@@ -12,6 +13,19 @@
 #include "tune/tuner.h"
 
 namespace quadtune::tune {
+
+/// What a journal file holds: its records by (start, index), the torn lines skipped.
+struct JournalContents {
+  std::map<std::pair<int, int>, EvaluationRecord> records;
+  int torn = 0;
+  bool header = false;
+};
+
+/// Reads journal text (what --resume reads). A line that is not JSON is torn (skipped); a JSON
+/// line that is not a record of this format, or a header of another run (`fingerprint`
+/// differs), or no header at all is an InputError naming `path` and the line.
+[[nodiscard]] JournalContents ParseJournal(std::istream& in, const std::string& path,
+                                           const std::string& fingerprint);
 
 class JsonlJournal final : public EvaluationLog {
  public:

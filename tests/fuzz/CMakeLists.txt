@@ -19,7 +19,10 @@ set(_seeds_problem_loader ${PROJECT_SOURCE_DIR}/problems ${PROJECT_SOURCE_DIR}/t
 set(_libs_certificate quadtune::certify)
 set(_seeds_certificate ${_fuzz_dir}/corpus/certificate ${PROJECT_SOURCE_DIR}/tests/data/quadratic)
 
-foreach(target problem_loader certificate)
+set(_libs_journal quadtune::tune)
+set(_seeds_journal ${_fuzz_dir}/corpus/journal)
+
+foreach(target problem_loader certificate journal)
   set(regressions ${_fuzz_dir}/regressions/${target})
   set(seeds)
   foreach(d ${_seeds_${target}})

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <mutex>
 #include <optional>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -225,6 +226,33 @@ TEST(TunerTest, AFailedJournalWriteStopsTheRunWithItsReason) {
                  InputError)
         << algorithm;
   }
+}
+
+// A damaged or foreign journal is refused with its line and key, never an exception of the
+// JSON library: a value of the wrong type, a line that is not an object, a number out of range.
+TEST(TunerTest, ADamagedJournalIsAnInputErrorNamingItsLine) {
+  const std::string head = "{\"fingerprint\":\"f\"}\n";
+  const std::string rest = "\"index\":0,\"stage\":0,\"u\":[0.5],\"cost\":1,\"constraints\":[],"
+                           "\"feasible\":true,\"residuals\":[],\"pareto\":[],\"detail\":{}}\n";
+  auto message = [](const std::string& text) {
+    std::istringstream in(text);
+    try {
+      (void)ParseJournal(in, "j.jsonl", "f");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(read)");
+  };
+  std::istringstream ok(head + "{\"start\":0," + rest + "{\"start\":0,\"ind");  // torn last line
+  const JournalContents c = ParseJournal(ok, "j.jsonl", "f");
+  EXPECT_EQ(c.records.size(), 1u);
+  EXPECT_EQ(c.torn, 1);
+  EXPECT_NE(message(head + "{\"start\":\"x\"," + rest).find("j.jsonl:2: start"), std::string::npos);
+  EXPECT_NE(message(head + "{\"start\":1e30," + rest).find("j.jsonl:2: start"), std::string::npos);
+  EXPECT_NE(message(head + "5\n").find("j.jsonl:2: not a journal record"), std::string::npos);
+  EXPECT_NE(message(head + "{\"start\":0}\n").find("j.jsonl:2: not a journal record"), std::string::npos);
+  EXPECT_NE(message("{\"fingerprint\":7}\n").find("another run"), std::string::npos);
+  EXPECT_NE(message("{\"start\":0," + rest).find("no header"), std::string::npos);
 }
 
 }  // namespace
