@@ -43,7 +43,9 @@ GoalOutcome EvaluateCertificateGoal(VerifyInput in, const CertificateGoal& goal)
       out.mu_0 = c.theorem.mu_0;
       out.bound = c.verdict == "certified" ? c.theorem.position_bound : kInf;
     }
-  } catch (const InputError& e) {
+  } catch (const std::exception& e) {
+    // InputError (gains the theorem refuses) above all; anything else is reported the same
+    // way, so that the tuning objective never throws.
     out.verdict = "not_certified";
     out.margin = -kMarginFloor;
     out.error = e.what();
@@ -51,8 +53,8 @@ GoalOutcome EvaluateCertificateGoal(VerifyInput in, const CertificateGoal& goal)
     out.mu_0 = kInf;
     out.bound = kInf;
   }
-  // A margin is finite by contract; guard the floor.
-  if (!std::isfinite(out.margin)) out.margin = -kMarginFloor;
+  // A margin is finite by contract: NaN is the floor, +-inf is clamped to its side.
+  if (std::isnan(out.margin)) out.margin = -kMarginFloor;
   out.margin = std::clamp(out.margin, -kMarginFloor, kMarginFloor);
   if (out.verdict != "certified") out.margin = std::min(out.margin, -1e-12);
   return out;

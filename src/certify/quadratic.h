@@ -193,9 +193,10 @@ struct QuadraticCertificate {
 /// How far the certificate is from holding, finite and graded, for a search (a tuning hard
 /// goal, constraint -margin <= 0): >= 0 exactly when certified. By the first hypothesis that
 /// fails:
-///   - certified: -log of the ratio 2 G(c) / (lambda sqrt(c)) at c (> 0);
+///   - certified: -log of the ratio 2 G(c) / (lambda sqrt(c)) at c, in [0, kQuadRatioCap];
 ///   - a level was tried with a finite G: -log of the best ratio (<= 0; capped at
 ///     -kQuadRatioCap), strictly negative;
+///   - a start above the largest level tried: -kQuadRatioCap - 5 - min(log(V0 / level_max), 4);
 ///   - G unbounded on every level (zeta may vanish): -kQuadRatioCap - 10;
 ///   - linear part Hurwitz but its decay not proved: -kQuadRatioCap - 20;
 ///   - not Hurwitz: -kQuadRatioCap - 30 - min(max Re eig A [1/s], 1e3);

@@ -276,6 +276,11 @@ QuadraticCertificate VerifyQuadratic(const VerifyInput& input, const QuadraticOp
             "G is the remainder of the linearisation plus the forcing of the reference and "
             "disturbance rates; smaller disturbance rates, a smaller initial error or faster "
             "slowest modes (K, L, Gamma_p) lower it.";
+      } else if (options.require_starts && lo > options.level_max) {
+        c.explanation = Fmt("A scenario starts at V(z(0)) = %.6g, above the largest level tried "
+                            "(%.3g): the start is too far from the reference for this proof. "
+                            "Start closer, or see --any-start.",
+                            V0_max, options.level_max);
       } else {
         c.explanation =
             Fmt("No level c >= %.6g is proved invariant: the remainder is unbounded "
@@ -387,7 +392,8 @@ QuadraticCertificate VerifyQuadratic(const VerifyInput& input, const QuadraticOp
 
 double QuadraticMargin(const QuadraticCertificate& c) {
   const QuadraticLyapunov& q = c.lyap;
-  if (c.verdict == "certified") return std::max(0.0, -std::log(c.best_ratio));
+  // Certified: in [0, kQuadRatioCap] (a ratio of 0, G = 0, is the cap, not +inf).
+  if (c.verdict == "certified") return std::clamp(-std::log(c.best_ratio), 0.0, kQuadRatioCap);
   // Not certified: strictly negative, graded by the first hypothesis that fails.
   constexpr double kStrict = 1e-9;  // below 0 though a level passed (uncovered, violations)
   bool finite_box = true;
@@ -400,6 +406,12 @@ double QuadraticMargin(const QuadraticCertificate& c) {
     return -kQuadRatioCap - 30.0 - std::min(q.spectral_abscissa, 1e3);
   }
   if (!(q.lambda > 0.0) || !std::isfinite(q.rho)) return -kQuadRatioCap - 20.0;
+  // A start above every level of the grid: no level was tried; graded by how far above.
+  double V0_max = 0.0;
+  for (const auto& s : c.starts) V0_max = std::max(V0_max, s.second);
+  if (c.options.require_starts && V0_max > c.options.level_max) {
+    return -kQuadRatioCap - 5.0 - std::min(std::log(V0_max / c.options.level_max), 4.0);
+  }
   if (!std::isfinite(c.best_ratio)) return -kQuadRatioCap - 10.0;
   return std::min(-kStrict, std::max(-std::log(c.best_ratio), -kQuadRatioCap));
 }

@@ -91,6 +91,16 @@ int RunReproduce(const ReproduceArgs& a, Context& ctx) {
     throw InputError(a.rbsmc_problem + ": tuning: missing section (the RB-SMC gains to tune)");
   }
   if (a.budget < 20) throw InputError("--budget: expected at least 20 evaluations");
+  // The directory is taken before the work: its lock, the refusal of an earlier run and of an
+  // input inside it come first.
+  report::OutputDir dir(a.out_dir,
+                        {.owns = {"reproduce.json", "reproduce.md", "rb_smc_gains.yaml",
+                                  "dob_dsc_metrics.json", "rb_smc_metrics.json",
+                                  "dob_dsc_problem.yaml", "rb_smc_problem.yaml",
+                                  "dob_dsc_trace.csv", "rb_smc_trace.csv"},
+                         .force = a.force,
+                         .inputs = {a.dob_problem, a.rbsmc_problem},
+                         .command = "quadtune reproduce"});
   const scenario::Scenario& nominal = Find(dob, "nominal");
   const scenario::Scenario& noisy = Find(dob, "noise");
   auto say = [&](const std::string& s) {
@@ -362,11 +372,6 @@ int RunReproduce(const ReproduceArgs& a, Context& ctx) {
   md_out << "\nFiles: `reproduce.json` (every number above), `dob_dsc_*` and `rb_smc_*` (metrics, "
             "traces of the nominal and noise scenarios, resolved problems), `rb_smc_gains.yaml`.\n";
 
-  report::OutputDir dir(a.out_dir,
-                        {.owns = {"reproduce.json", "reproduce.md", "rb_smc_gains.yaml",
-                                  "dob_dsc_metrics.json", "rb_smc_metrics.json"},
-                         .force = a.force,
-                         .command = "quadtune reproduce"});
   StageRun(dir, "dob_dsc", dob, dob.controller, dob_runs);
   StageRun(dir, "rb_smc", rb, rb_spec, rb_runs);
   dir.Stage("rb_smc_gains.yaml", "# RB-SMC tuned by quadtune reproduce to DOB-DSC's steady RMSE\n" +

@@ -58,7 +58,9 @@ int RunSimulate(const SimulateArgs& a, Context& ctx) {
       control::MakeController(p.controller, p.airframe);
   const std::int64_t decimation =
       std::llround(p.output.trace_period / p.simulation.sample_period);
-  report::OutputDir dir(a.out_dir, {.owns = {"metrics.json", "trace.csv"},
+  std::vector<std::string> owns = {"metrics.json", "trace.csv"};
+  for (std::size_t i = 1; i < chosen.size(); ++i) owns.push_back("trace_" + chosen[i]->name + ".csv");
+  report::OutputDir dir(a.out_dir, {.owns = owns,
                                     .force = a.force,
                                     .inputs = {a.problem_file, a.gains_file},
                                     .command = "quadtune simulate"});

@@ -70,9 +70,13 @@ int RunTune(const TuneArgs& a, Context& ctx) {
   const certify::CertificateGoal* goal = setup->certificate_goal();
   const tune::ObjectiveFn& fn = setup->fn();
 
+  std::vector<std::string> owns = {"tune.json", "journal.jsonl", "gains.yaml", "metrics.json",
+                                   "certificate.json", "lyapunov.csv", "certificate_quadratic.json"};
+  for (int r = 1; p.tuning.robust && r < p.tuning.robust->rounds; ++r) {
+    owns.push_back("journal_round" + std::to_string(r) + ".jsonl");  // app/robust_tune.cc
+  }
   report::OutputDir dir(a.out_dir,
-                        {.owns = {"tune.json", "journal.jsonl", "gains.yaml", "metrics.json",
-                                  "certificate.json", "lyapunov.csv", "certificate_quadratic.json"},
+                        {.owns = owns,
                          .resume = a.resume,
                          .force = a.force,
                          .inputs = {a.problem_file, a.gains_file},
@@ -124,11 +128,27 @@ int RunTune(const TuneArgs& a, Context& ctx) {
     if (goal != nullptr && goal->theorem == certify::Theorem::kTheorem1) in.options = goal->theorem1;
     try {
       cert = certify::Verify(in);
-      if (goal != nullptr && goal->theorem == certify::Theorem::kQuadratic) {
-        quadratic = certify::VerifyQuadratic(in, certify::QuadraticOptions{});
-      }
     } catch (const InputError& e) {
-      ctx.err << "quadtune tune: the tuned gains were not verified: " << e.what() << "\n";
+      ctx.err << "quadtune tune: the tuned gains were not verified by Theorem 1: " << e.what() << "\n";
+    }
+    if (goal != nullptr && goal->theorem == certify::Theorem::kQuadratic) {
+      try {
+        quadratic = certify::VerifyQuadratic(in, certify::QuadraticOptions{});
+        // The goal's stopped search proved these gains during the search; the full search
+        // ends at another N whose proof may, rarely, fail. Then the goal's proof is the
+        // certificate (a proof with either N is a proof).
+        if (quadratic->verdict != "certified") {
+          certify::QuadraticCertificate stopped = certify::VerifyQuadratic(in, goal->quadratic);
+          if (stopped.verdict == "certified") {
+            stopped.notes.push_back("proved with the tuning goal's search (stopped at the first "
+                                    "proving candidate); the full search's N did not prove");
+            quadratic = std::move(stopped);
+          }
+        }
+      } catch (const InputError& e) {
+        ctx.err << "quadtune tune: the tuned gains were not verified by the quadratic certificate: "
+                << e.what() << "\n";
+      }
     }
   }
   const bool quadratic_goal = goal != nullptr && goal->theorem == certify::Theorem::kQuadratic;

@@ -170,7 +170,7 @@ void OutputDir::Commit() {
   //     a replaced file is renamed back from its backup (atomic), a new one is removed; then the
   //     backups are removed and the error is thrown. Only on success are the backups removed.
   // Remaining window: a crash (power loss, SIGKILL) during step 2 leaves some files new and some
-  // old, plus the *.tmp.PID and *.bak.PID files; and if the directory stops accepting renames in
+  // old, plus the *.tmp.XXXXXX (mkstemp) and *.bak.PID files; and if the directory stops accepting renames in
   // the middle of step 2, undoing may fail too (the error then says which files are left).
   struct Entry {
     std::string tmp, final_path, backup;  // backup empty: nothing to restore (new file)

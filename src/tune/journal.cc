@@ -1,5 +1,6 @@
 #include "tune/journal.h"
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -103,12 +104,28 @@ JsonlJournal::JsonlJournal(std::string path, bool resume, const std::string& fin
     records_ = std::move(c.records);
     torn_ = c.torn;
   }
-  file_ = std::fopen(path_.c_str(), resume ? "ab" : "wb");
-  if (file_ == nullptr) throw InputError(path_ + ": cannot open the journal for writing");
-  if (!resume) {
-    Write(json{{"fingerprint", fingerprint}}.dump() + "\n");
-  } else if (torn_ > 0) {
-    Write("\n");  // start on a fresh line after a torn one
+  // A new journal truncates the old file, a resumed one is appended to; a symbolic link at
+  // the name is refused (O_NOFOLLOW: ELOOP), never written through.
+  const int flags = O_WRONLY | O_CREAT | O_NOFOLLOW | O_CLOEXEC | (resume ? O_APPEND : O_TRUNC);
+  const int fd = ::open(path_.c_str(), flags, 0644);
+  if (fd < 0) {
+    throw InputError(path_ + ": cannot open the journal for writing: " + std::strerror(errno));
+  }
+  file_ = ::fdopen(fd, resume ? "ab" : "wb");
+  if (file_ == nullptr) {
+    ::close(fd);
+    throw InputError(path_ + ": cannot open the journal for writing");
+  }
+  try {
+    if (!resume) {
+      Write(json{{"fingerprint", fingerprint}}.dump() + "\n");
+    } else if (torn_ > 0) {
+      Write("\n");  // start on a fresh line after a torn one
+    }
+  } catch (...) {
+    std::fclose(file_);  // the destructor does not run for a constructor that throws
+    file_ = nullptr;
+    throw;
   }
 }
 
@@ -156,7 +173,11 @@ void JsonlJournal::Record(const EvaluationRecord& r) {
   j["residuals"] = Vec(r.evaluation.residuals);
   j["pareto"] = Vec(r.evaluation.pareto);
   if (!r.evaluation.terms.empty()) j["terms"] = Vec(r.evaluation.terms);
-  j["detail"] = r.evaluation.detail.empty() ? json::object() : json::parse(r.evaluation.detail);
+  try {
+    j["detail"] = r.evaluation.detail.empty() ? json::object() : json::parse(r.evaluation.detail);
+  } catch (const json::exception& e) {  // the objective's detail is always JSON; say so if not
+    throw InputError(path_ + ": an evaluation's detail is not JSON (" + e.what() + ")");
+  }
   const std::string line = j.dump() + "\n";
   std::lock_guard<std::mutex> lock(mutex_);
   Write(line);  // flushed: one evaluation is never lost to a buffer

@@ -51,6 +51,9 @@ TEST(QuadraticGoal, MarginIsNonNegativeExactlyWhenCertifiedAndGraded) {
   const QuadraticCertificate proved = VerifyQuadratic(HoverInput(0.01), o);
   ASSERT_EQ(proved.verdict, "certified");
   EXPECT_GE(QuadraticMargin(proved), 0.0);
+  QuadraticCertificate zero = proved;  // G = 0 (ratio 0): the cap, not +inf
+  zero.best_ratio = 0.0;
+  EXPECT_EQ(QuadraticMargin(zero), kQuadRatioCap);
   EXPECT_LT(proved.best_ratio, 1.0);
   // 30 ms filters: not proved (reports/quadratic's map), the ratio above 1 but finite.
   const QuadraticCertificate slow = VerifyQuadratic(HoverInput(0.03), o);
@@ -64,6 +67,13 @@ TEST(QuadraticGoal, MarginIsNonNegativeExactlyWhenCertifiedAndGraded) {
   c.verdict = "not_certified";  // a proof whose run was refuted, say: strictly negative
   EXPECT_LT(QuadraticMargin(c), 0.0);
   EXPECT_GT(QuadraticMargin(c), -1e-6);
+  QuadraticCertificate far = c;  // a start above the largest level: graded by how far
+  far.starts[0].second = far.options.level_max * 10.0;
+  const double above = QuadraticMargin(far);
+  EXPECT_DOUBLE_EQ(above, -kQuadRatioCap - 5.0 - std::log(10.0));
+  far.starts[0].second = far.options.level_max * 1e9;
+  EXPECT_DOUBLE_EQ(QuadraticMargin(far), -kQuadRatioCap - 9.0);  // capped within its tier
+  EXPECT_LT(QuadraticMargin(far), above);
   c.best_ratio = std::numeric_limits<double>::infinity();
   const double unbounded = QuadraticMargin(c);
   EXPECT_DOUBLE_EQ(unbounded, -kQuadRatioCap - 10.0);

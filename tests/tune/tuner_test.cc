@@ -4,6 +4,8 @@
 #include <atomic>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <mutex>
 #include <optional>
 #include <sstream>
@@ -226,6 +228,21 @@ TEST(TunerTest, AFailedJournalWriteStopsTheRunWithItsReason) {
                  InputError)
         << algorithm;
   }
+}
+
+// A symbolic link planted at the journal's name is refused, never written through.
+TEST(TunerTest, AJournalNameThatIsALinkIsRefused) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("quadtune_journal_link_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  { std::ofstream(dir / "precious.txt") << "keep me\n"; }
+  std::filesystem::create_symlink(dir / "precious.txt", dir / "journal.jsonl");
+  EXPECT_THROW(JsonlJournal((dir / "journal.jsonl").string(), false, "x"), InputError);
+  std::ifstream in(dir / "precious.txt");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(text, "keep me\n");
+  std::filesystem::remove_all(dir);
 }
 
 // A damaged or foreign journal is refused with its line and key, never an exception of the
