@@ -24,6 +24,16 @@
 namespace quadtune::problem {
 namespace {
 
+/// The InputError message of loading `text` as `file`, or "(loaded)".
+std::string LoadMessage(const std::string& text, const std::string& file) {
+  try {
+    (void)LoadProblemString(text, file);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(loaded)";
+}
+
 namespace fs = std::filesystem;
 using quadtune::testing::ReadText;
 using quadtune::testing::SourceDir;
@@ -373,14 +383,7 @@ TEST(ProblemRoundTrip, EveryControlCharacterInStrings) {
 // string is refused with its byte.
 TEST(ProblemLoad, NamesAreRestrictedToASafeSetAndTextIsUtf8) {
   const std::string text = SaveProblemString(LoadPaper());
-  auto message = [](const std::string& t) {
-    try {
-      (void)LoadProblemString(t, "names.yaml");
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string("(loaded)");
-  };
+  auto message = [](const std::string& t) { return LoadMessage(t, "names.yaml"); };
   auto with_scenario_name = [&](const std::string& name) {
     std::string t = text;
     const std::string key = "  - name: ";
@@ -763,14 +766,7 @@ TEST(ProblemTuning, QuadraticCertificateGoalAndItsSearchBudget) {
   EXPECT_EQ(c.tuning.certificate->theorem, certify::Theorem::kTheorem1);
   EXPECT_EQ(c.tuning.certificate->mode, certify::Mode::kPaper);
   EXPECT_EQ(LoadProblemString(SaveProblemString(c), "resaved.yaml").tuning, c.tuning);
-  auto message = [](const std::string& text) {
-    try {
-      (void)LoadProblemString(text, "bad.yaml");
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string("(loaded)");
-  };
+  auto message = [](const std::string& text) { return LoadMessage(text, "bad.yaml"); };
   const std::string wide = message(SmokeWithout("  certificate: quadratic\n  certificate_search: 4294967297\n"));
   EXPECT_NE(wide.find("tuning.certificate_search"), std::string::npos) << wide;
   EXPECT_NE(wide.find("4294967297"), std::string::npos) << wide;
