@@ -202,6 +202,8 @@ int RunCli(int argc, const char* const* argv, std::ostream& out, std::ostream& e
   AddCheckCertificateCommand(app, ctx);
   AddCertifyMapCommand(app, ctx);
   AddCheckCommand(app, ctx);
+  AddInitCommand(app, ctx);
+  AddParetoCommand(app, ctx);
   AddTuneCommand(app, ctx);
   AddStressCommand(app, ctx);
   AddGuaranteeCommand(app, ctx);

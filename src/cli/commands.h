@@ -36,6 +36,8 @@ void AddStressCommand(CLI::App& app, Context& ctx);
 void AddGuaranteeCommand(CLI::App& app, Context& ctx);
 void AddEvaluateCommand(CLI::App& app, Context& ctx);
 void AddCertifyMapCommand(CLI::App& app, Context& ctx);
+void AddInitCommand(CLI::App& app, Context& ctx);
+void AddParetoCommand(CLI::App& app, Context& ctx);
 
 /// lyapunov.csv: V_T(t) and ||p - p_r||(t) of the certificate's refutation runs (for the
 /// report's V_T figure), at most 2000 rows per run, each the largest values of its stretch.

@@ -15,6 +15,7 @@
 #include "app/robust_tune.h"
 #include "app/json_util.h"
 #include "app/run_support.h"
+#include "app/diagnose.h"
 #include "app/tune_analysis.h"
 #include "app/tuning_setup.h"
 #include "cli/commands.h"
@@ -168,6 +169,7 @@ int RunTune(const TuneArgs& a, Context& ctx) {
   j["best_cost"] = Num(summary.best_cost);
   j["initial_cost"] = Num(initial_eval.cost);
   j["feasible"] = summary.feasible;
+  j["infeasibility"] = app::ExplainInfeasible(p, tuned_full);  // empty when feasible
   // certified: the verdict of the goal's certificate (certificate_quadratic.json for a quadratic
   // goal, else certificate.json); null for a law neither theorem covers.
   j["certified"] = quadratic_goal ? (quadratic ? ordered_json(quadratic->verdict == "certified") : ordered_json())
@@ -328,6 +330,10 @@ int RunTune(const TuneArgs& a, Context& ctx) {
                   g.hard ? "hard" : "soft", g.metric.c_str(), initial_full.goals[i].value,
                   g.value, g.target, g.met ? "" : "  NOT MET");
     ctx.out << buf;
+  }
+  if (!summary.feasible) {
+    ctx.out << "  Why no point is feasible (the least-violating gains, written to " << a.out_dir << "):\n";
+    for (const std::string& line : app::ExplainInfeasible(p, tuned_full)) ctx.out << "    " << line << "\n";
   }
   if (cert) {
     ctx.out << "  certificate (" << certify::ToString(cert->mode) << "): " << cert->verdict

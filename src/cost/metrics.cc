@@ -61,7 +61,11 @@ void MetricsAccumulator::OnSample(std::int64_t /*k*/, const sim::Sample& s) {
   usage_max_ = std::max(usage_max_, u_max);
   usage_min_ = std::min(usage_min_, u_min);
   if (F <= 0.0) ++n_nonpos_;
-  if (F <= 0.0 || saturated) ++n_sat_;
+  if (F <= 0.0 || saturated) {
+    if (n_sat_ == 0) t_sat_first_ = s.t;
+    t_sat_last_ = s.t;
+    ++n_sat_;
+  }
   if (realised_) {
     const double dF = std::abs(F - s.realised.F);
     const Eigen::Vector3d dtau = (s.u.tau - s.realised.tau).cwiseAbs();
@@ -123,6 +127,8 @@ Metrics MetricsAccumulator::Finish(const sim::SimulationResult& result) const {
     m.torque_rms = (sum_tau2_ / n).cwiseSqrt();
     m.tilt_max_deg = std::acos(std::clamp(cos_tilt_min_, -1.0, 1.0)) * 180.0 / std::numbers::pi;
     m.saturation_fraction = static_cast<double>(n_sat_) / n;
+    m.saturation_first_time = t_sat_first_;
+    m.saturation_last_time = t_sat_last_;
     m.thrust_nonpositive_fraction = static_cast<double>(n_nonpos_) / n;
     m.rotor_usage_max = usage_max_;
     m.rotor_usage_min = usage_min_;

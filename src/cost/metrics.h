@@ -46,6 +46,9 @@ struct Metrics {
   double input_overshoot_thrust = kNaN;  ///< (max F - max_ss F) / max_ss F.
   Eigen::Vector3d input_overshoot_torque = Eigen::Vector3d::Constant(kNaN);  ///< Same per |tau_i|.
   double saturation_fraction = kNaN;     ///< Share of samples with a rotor out of range or F <= 0.
+  /// Times of the first and last such sample [s]; NaN when there is none (not in metrics.json:
+  /// they say when a saturation hard goal failed, for tune's diagnosis).
+  double saturation_first_time = kNaN, saturation_last_time = kNaN;
   double thrust_nonpositive_fraction = kNaN;  ///< Share of samples with F <= 0.
   /// max over samples and rotors of w_i^2 / w_max^2 from (3)'s inverse: <= 1 means every command
   /// is within the rotor limit; 1 - rotor_usage_max is the thrust headroom of the busiest rotor.
@@ -86,6 +89,7 @@ class MetricsAccumulator final : public sim::SampleObserver {
   Eigen::Vector3d unalloc_tau_max_ = Eigen::Vector3d::Zero(), unalloc_tau2_ = Eigen::Vector3d::Zero();
   model::RotorVector peak_usage_, w2_max_;
   std::int64_t n_ = 0, n_ss_ = 0, n_sat_ = 0, n_nonpos_ = 0;
+  double t_sat_first_ = Metrics::kNaN, t_sat_last_ = Metrics::kNaN;
   double usage_max_ = 0.0, usage_min_ = 0.0;
   double sum_e2_ = 0.0, err_max_ = 0.0, f_min_ = 0.0, f_max_ = 0.0, f_max_ss_ = 0.0, sum_f2_ = 0.0;
   // max tilt = acos(min cos(phi) cos(theta)): acos is decreasing, so one acos at Finish().

@@ -31,6 +31,11 @@ using nlohmann::ordered_json;
 
 namespace {
 
+/// A tuned goal value more than this (relative) above the initial gains' is "worse than
+/// initial": above the integrators' relative tolerance (1e-5) by far, below any change a user
+/// would care about.
+constexpr double kWorseThanInitial = 0.01;
+
 // ---------------------------------------------------------------------------------------------
 // JSON access that never throws on a missing or null value.
 
@@ -422,10 +427,22 @@ struct Builder {
       Mark mk = !feasible ? Mark::kBad
                 : (interrupted || !(c0 && c1 && *c1 < *c0)) ? Mark::kWarn
                                                              : Mark::kGood;
-      f.push_back({{"Tuning", mk, text},
-                   mk == Mark::kBad ? "the tuned gains are not feasible"
-                   : mk == Mark::kWarn ? "tuning did not improve on the initial gains"
-                                       : ""});
+      std::string why;
+      if (mk == Mark::kBad) {
+        why = "the tuned gains are not feasible";
+        const ordered_json& lines = At(run.tune, "infeasibility");
+        int shown = 0;
+        for (const auto& line : lines.is_array() ? lines : ordered_json::array()) {
+          if (!line.is_string() || shown == 2) break;
+          why += std::string(shown++ == 0 ? ": " : "; ") + line.get<std::string>();
+        }
+      } else if (interrupted) {
+        // The cost may well have fallen: what the warning says is that the budget was not spent.
+        why = "interrupted before the budget was spent (quadtune tune --resume continues it)";
+      } else if (mk == Mark::kWarn) {
+        why = "tuning did not improve on the initial gains";
+      }
+      f.push_back({{"Tuning", mk, text}, why});
     }
     // Goals.
     if (!goals.empty()) {
@@ -441,17 +458,35 @@ struct Builder {
           if (g.hard) ++hard_unmet;
         }
       }
+      // A goal that meets its target can still have got worse than with the initial gains:
+      // `aggregate: max` trades every goal for the worst one. Said, so that "meets its goal"
+      // does not hide it.
+      std::vector<std::string> worse;
+      if (tuned) {
+        for (const auto& g : goals) {
+          if (g.met && *g.met && g.initial && g.value && *g.value > *g.initial * (1.0 + kWorseThanInitial) &&
+              *g.value > 0.0) {
+            worse.push_back(g.metric + " " + WithUnit(Fmt(*g.initial), g.metric) + " -> " +
+                            WithUnit(Fmt(*g.value), g.metric));
+          }
+        }
+      }
       const Mark mk = hard_unmet > 0 ? Mark::kBad
-                      : (!unmet.empty() || unknown > 0) ? Mark::kWarn
-                                                        : Mark::kGood;
+                      : (!unmet.empty() || unknown > 0 || !worse.empty()) ? Mark::kWarn
+                                                                          : Mark::kGood;
       std::string text = std::to_string(met) + " of " + std::to_string(goals.size()) + " goals met";
       if (!unmet.empty()) text += "; not met: " + Join(unmet, ", ");
       if (unknown > 0) text += "; " + std::to_string(unknown) + " not evaluated (a run stopped)";
+      if (!worse.empty()) text += "; worse than with the initial gains: " + Join(worse, ", ");
       f.push_back({{"Goals", mk, text},
                    mk == Mark::kGood ? ""
                    : hard_unmet > 0 ? "a hard goal is not met"
-                                    : "goals not met: " + std::to_string(unmet.size() + unknown) +
-                                          " of " + std::to_string(goals.size())});
+                   : unmet.empty() && unknown == 0
+                       ? "met, but " + std::to_string(worse.size()) +
+                             " got worse than with the initial gains (the tuner traded it for the worst "
+                             "goal; `quadtune pareto " + run.dir + "` lists other trade-offs)"
+                       : "goals not met: " + std::to_string(unmet.size() + unknown) + " of " +
+                             std::to_string(goals.size())});
     }
     // The answer.
     Verdict& v = doc.verdict;
@@ -1042,7 +1077,11 @@ struct Builder {
         row.push_back(C("n/a (run failed)"));
         row.push_back(C("n/a (run failed)"));
       }
-      if (g.met) {
+      const bool got_worse = tuned && g.met && *g.met && g.initial && g.value && *g.value > 0.0 &&
+                             *g.value > *g.initial * (1.0 + kWorseThanInitial);
+      if (got_worse) {
+        row.push_back(C("yes, but worse than initial", Mark::kWarn));
+      } else if (g.met) {
         row.push_back(C(*g.met ? "yes" : "no", *g.met ? Mark::kGood : (g.hard ? Mark::kBad : Mark::kWarn)));
       } else {
         row.push_back(C("n/a", Mark::kBad));

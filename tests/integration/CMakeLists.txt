@@ -36,3 +36,10 @@ if(TARGET quadtune)
   target_compile_definitions(integration_quadratic_cli_test PRIVATE QUADTUNE_TEST_BIN="$<TARGET_FILE:quadtune>"
     QUADTUNE_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+quadtune_add_test(integration_new_airframe_cli_test SOURCES new_airframe_cli_test.cc
+  LIBS nlohmann_json::nlohmann_json LABELS integration)
+if(TARGET quadtune)
+  add_dependencies(integration_new_airframe_cli_test quadtune)
+  target_compile_definitions(integration_new_airframe_cli_test PRIVATE QUADTUNE_TEST_BIN="$<TARGET_FILE:quadtune>"
+    QUADTUNE_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

@@ -194,7 +194,7 @@ TEST(CliUsage, UnknownSubcommandExits2) {
   TempDir cap;
   const ProcessResult r = RunQuadtune({"frobnicate", "problems/ha_park_2022.yaml"}, cap.path());
   EXPECT_TRUE(Contains(r.err, "unknown command 'frobnicate'")) << r.Describe();
-  EXPECT_TRUE(Contains(r.err, "simulate, verify, check-certificate, certify-map, check, tune, stress, guarantee, evaluate, report, reproduce"))
+  EXPECT_TRUE(Contains(r.err, "simulate, verify, check-certificate, certify-map, check, init, pareto, tune, stress, guarantee, evaluate, report, reproduce"))
       << r.Describe();
   // After a top-level flag too.
   ExpectUsageError({"--version", "frobnicate"}, {"'frobnicate'", "quadtune --help"});
@@ -438,7 +438,14 @@ TEST(CliCheck, CheckPrintsTheResolvedProblemThatLoadsBackEqual) {
     FAIL() << e.what() << "\n" << r.out;
   }
   EXPECT_TRUE(got == want) << r.out;
-  EXPECT_EQ(r.out, problem::SaveProblemString(want));
+  // The resolved problem, then the derived quantities as comments only.
+  const std::string saved = problem::SaveProblemString(want);
+  ASSERT_GE(r.out.size(), saved.size());
+  EXPECT_EQ(r.out.substr(0, saved.size()), saved);
+  const std::string rest = r.out.substr(saved.size());
+  EXPECT_EQ(rest.rfind("# Derived quantities", 0), 0u) << rest;
+  std::istringstream lines(rest);
+  for (std::string line; std::getline(lines, line);) EXPECT_EQ(line.rfind('#', 0), 0u) << line;
 }
 
 TEST(CliCheck, CheckWithGainsPrintsTheNewGains) {

@@ -522,5 +522,62 @@ TEST(ReportReproduceTest, WithoutTracesOrProblemsStillReportsTheClaims) {
   EXPECT_EQ(ordered_json::parse(r.json)["kind"], "reproduce");
 }
 
+
+/// A tune run's tune.json as the report reads it: two soft goals (one got worse while still
+/// meeting its target, one improved), cost down.
+ordered_json TuneRun() {
+  ordered_json t;
+  t["problem"] = "smoke";
+  t["controller"] = "dob_dsc";
+  t["evaluations"] = 100;
+  t["interrupted"] = false;
+  t["initial_cost"] = 1.0;
+  t["best_cost"] = 0.9;
+  t["feasible"] = true;
+  t["infeasibility"] = ordered_json::array();
+  t["goals"] = ordered_json::array(
+      {{{"metric", "rmse_steady"}, {"target", 0.01}, {"hard", false}, {"initial", 0.0019}, {"tuned", 0.0097}, {"met", true}},
+       {{"metric", "torque_abs_max"}, {"target", 10.0}, {"hard", false}, {"initial", 10.0}, {"tuned", 9.0}, {"met", true}}});
+  return t;
+}
+
+BuiltReport TuneReport(const ordered_json& tune) {
+  TempDir tmp;
+  fs::copy_file(SourceDir() / "problems" / "smoke.yaml", tmp / "problem.yaml");
+  WriteText(tmp / "tune.json", tune.dump(2));
+  ReportContext ctx;
+  ctx.simulate_traces = false;
+  return BuildReport(tmp.path().string(), ctx);
+}
+
+TEST(ReportBuildTest, AGoalThatGotWorseThanTheInitialGainsIsFlaggedEvenWhenMet) {
+  const BuiltReport r = TuneReport(TuneRun());
+  EXPECT_NE(r.markdown.find("worse than with the initial gains: rmse_steady"), std::string::npos) << r.markdown;
+  EXPECT_NE(r.markdown.find("yes, but worse than initial"), std::string::npos) << r.markdown;
+  // The improved goal is not flagged.
+  EXPECT_EQ(r.markdown.find("torque_abs_max 10"), std::string::npos) << r.markdown;
+  // Within 1% of the initial value is not "worse".
+  ordered_json same = TuneRun();
+  same["goals"][0]["tuned"] = 0.0019 * 1.005;
+  EXPECT_EQ(TuneReport(same).markdown.find("worse than initial"), std::string::npos);
+}
+
+TEST(ReportBuildTest, AnInterruptedTuneIsNotCalledUnimprovedAndAnInfeasibleOneSaysWhy) {
+  ordered_json t = TuneRun();
+  t["interrupted"] = true;
+  t["initial_cost"] = 2.906;
+  t["best_cost"] = 1.322;
+  BuiltReport r = TuneReport(t);
+  EXPECT_EQ(r.markdown.find("did not improve"), std::string::npos) << r.markdown;
+  EXPECT_NE(r.markdown.find("interrupted before the budget was spent"), std::string::npos) << r.markdown;
+  t = TuneRun();
+  t["feasible"] = false;
+  t["infeasibility"] = {"hard goal saturation_fraction fails in scenario 'nominal': 0.01 against the target 1e-06"};
+  r = TuneReport(t);
+  EXPECT_NE(r.markdown.find("not feasible: hard goal saturation_fraction fails in scenario 'nominal'"),
+            std::string::npos)
+      << r.markdown;
+}
+
 }  // namespace
 }  // namespace quadtune::report

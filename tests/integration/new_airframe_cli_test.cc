@@ -1,0 +1,140 @@
+// The new-airframe path, end to end through the binary: init -> check -> tune -> pareto ->
+// verify -> report on a generated 2.2 kg quad, each step's output asserted; init's refusals; and a tune
+// that cannot be feasible explains itself (which hard goal, where, when, what to change).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <string>
+
+#include "integration/quadtune_process.h"
+
+namespace quadtune {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using testing::ProcessResult;
+using testing::ReadText;
+using testing::RunQuadtune;
+using testing::TempDir;
+using testing::WriteText;
+
+bool Contains(const std::string& text, const std::string& what) { return text.find(what) != std::string::npos; }
+
+TEST(NewAirframeCli, InitCheckTuneVerifyReportOnAGeneratedQuad) {
+  QUADTUNE_REQUIRE_BINARY();
+  TempDir work;
+  const std::string file = (work / "q550.yaml").string();
+  ProcessResult r = RunQuadtune({"init", "--mass", "2.2", "--arm-length", "0.275", "--name", "q550", "--out", file},
+                                work.path());
+  ASSERT_TRUE(r.exited) << r.Describe();
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(Contains(r.out, "wrote " + file)) << r.out;
+  EXPECT_TRUE(Contains(r.out, "inertia")) << r.out;  // estimated, and said so
+  EXPECT_TRUE(Contains(r.out, "quadtune check finds no pitfall")) << r.out;
+  const std::string yaml = ReadText(file);
+  EXPECT_TRUE(Contains(yaml, "ESTIMATED")) << yaml;
+  EXPECT_FALSE(Contains(yaml, "\n  stages:")) << yaml;  // the default search
+
+  r = RunQuadtune({"check", file}, work.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(Contains(r.out, "thrust_to_weight: 2 ")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "# No pitfall found.")) << r.out;
+
+  const std::string tune_dir = (work / "tune").string();
+  r = RunQuadtune({"tune", file, "--out", tune_dir, "--budget", "60", "--threads", "1", "--quiet"}, work.path());
+  ASSERT_TRUE(r.exited) << r.Describe();
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const json tune = json::parse(ReadText(fs::path(tune_dir) / "tune.json"));
+  EXPECT_TRUE(tune["feasible"].get<bool>());
+  EXPECT_TRUE(tune["infeasibility"].empty());
+  EXPECT_LT(tune["best_cost"].get<double>(), tune["initial_cost"].get<double>());
+  EXPECT_TRUE(fs::exists(fs::path(tune_dir) / "report.html"));
+
+  // Any Pareto point exports as a gains file that loads with the problem.
+  r = RunQuadtune({"pareto", tune_dir}, work.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(Contains(r.out, "<- least cost (tune's gains.yaml)")) << r.out;
+  const std::string p0 = (work / "p0.yaml").string();
+  r = RunQuadtune({"pareto", tune_dir, "--point", "0", "--out", p0}, work.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(Contains(ReadText(p0), "# Pareto point 0 of")) << ReadText(p0);
+  r = RunQuadtune({"check", file, "--gains", p0}, work.path());
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  r = RunQuadtune({"pareto", tune_dir, "--point", "100000"}, work.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(Contains(r.err, "--point 100000")) << r.err;
+
+  const std::string verify_dir = (work / "verify").string();
+  r = RunQuadtune({"verify", file, "--gains", tune_dir + "/gains.yaml", "--out", verify_dir, "--no-report"},
+                  work.path());
+  ASSERT_TRUE(r.exited) << r.Describe();
+  EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 1) << r.err;  // a verdict, either way
+  const json cert = json::parse(ReadText(fs::path(verify_dir) / "certificate.json"));
+  EXPECT_EQ(cert["verdict"].get<std::string>(), r.exit_code == 0 ? "certified" : "not_certified");
+
+  r = RunQuadtune({"report", verify_dir}, work.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(fs::path(verify_dir) / "report.html"));
+}
+
+TEST(NewAirframeCli, InitRefusesBadNumbersAndAnExistingFileAndWritesNothing) {
+  QUADTUNE_REQUIRE_BINARY();
+  TempDir work;
+  const std::string file = (work / "a.yaml").string();
+  ProcessResult r = RunQuadtune({"init", "--mass", "-2", "--arm-length", "0.2", "--out", file}, work.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(Contains(r.err, "--mass")) << r.err;
+  r = RunQuadtune({"init", "--mass", "1", "--arm-length", "0.2", "--thrust-to-weight", "0.8", "--out", file},
+                  work.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(Contains(r.err, "--thrust-to-weight")) << r.err;
+  r = RunQuadtune({"init", "--mass", "1", "--arm-length", "0.2", "--mission", "loop", "--out", file}, work.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(Contains(r.err, "--mission")) << r.err;
+  EXPECT_TRUE(work.Entries().empty());
+  // An existing file is kept without --force, replaced with it.
+  WriteText(file, "mine\n");
+  r = RunQuadtune({"init", "--mass", "1", "--arm-length", "0.2", "--out", file}, work.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(ReadText(file), "mine\n");
+  r = RunQuadtune({"init", "--mass", "1", "--arm-length", "0.2", "--out", file, "--force"}, work.path());
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(Contains(ReadText(file), "schema_version: 1"));
+}
+
+TEST(NewAirframeCli, AnInfeasibleTuneSaysWhichHardGoalWhereWhenAndWhatWouldChangeIt) {
+  QUADTUNE_REQUIRE_BINARY();
+  TempDir work;
+  const std::string file = (work / "fast.yaml").string();
+  ProcessResult r = RunQuadtune({"init", "--mass", "2.2", "--arm-length", "0.275", "--name", "fast", "--mission",
+                                 "figure8", "--speed", "6.4", "--out", file},
+                                work.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // The pitfall of the issue: the path already at speed, the vehicle at rest.
+  std::string yaml = ReadText(file);
+  yaml = std::regex_replace(yaml, std::regex("p_dot: \\[[^\\]]*\\]"), "p_dot: [0, 0, 0]");
+  yaml = std::regex_replace(yaml, std::regex("q_deg: \\[[^\\]]*\\]"), "q_deg: [0, 0, 0]");
+  WriteText(file, yaml);
+  r = RunQuadtune({"check", file}, work.path());
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_TRUE(Contains(r.out, "warning: scenarios[0].initial_state.p_dot")) << r.out;
+  const std::string dir = (work / "tune").string();
+  r = RunQuadtune({"tune", file, "--out", dir, "--budget", "40", "--threads", "1", "--quiet", "--no-report"},
+                  work.path());
+  ASSERT_TRUE(r.exited) << r.Describe();
+  ASSERT_EQ(r.exit_code, 1) << r.out << r.err;
+  EXPECT_TRUE(Contains(r.out, "Why no point is feasible")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "hard goal saturation_fraction fails in scenario 'nominal'")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "saturated from t = ")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "scenarios[0].initial_state.p_dot")) << r.out;
+  const json tune = json::parse(ReadText(fs::path(dir) / "tune.json"));
+  ASSERT_FALSE(tune["infeasibility"].empty());
+  EXPECT_TRUE(Contains(tune["infeasibility"][0].get<std::string>(), "saturation_fraction"));
+}
+
+}  // namespace
+}  // namespace quadtune
