@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "problem/problem.h"
+#include "problem/yaml_reader.h"
 #include "problem/tuning_section.h"
 #include "problem/uncertainty_section.h"
 
@@ -15,23 +16,21 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-std::string Num(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
+std::string Num(double v) { return internal::ShortestRoundTrip(v); }
 
 /// The decimal text of a value that the loader stores as `load(x)` of the number x written (a
 /// unit conversion: degrees to radians, a rate to a period), chosen so that the loader gets
 /// back exactly `stored`: writing Num(inverse(stored)) is not enough, since the two roundings
 /// (inverse here, load there) can leave the result an ulp away. The candidates are the doubles
-/// next to inverse(stored), each in its shortest of 15, 16, 17 significant digits; Num of the
+/// next to inverse(stored), each in its shortest of 1 to 17 significant digits; Num of the
 /// plain inverse when none loads back exactly (a value the loader cannot produce).
 template <typename Load, typename Inverse>
 std::string NumThrough(double stored, Load load, Inverse inverse) {
   const double x0 = inverse(stored);
   if (!std::isfinite(x0)) return Num(x0);
-  for (int digits = 15; digits <= 17; ++digits) {
+  // As ShortestRoundTrip: enough digits for the integer part, so that 500 is not 5e+02.
+  const int e10 = x0 == 0.0 ? 0 : static_cast<int>(std::floor(std::log10(std::fabs(x0))));
+  for (int digits = e10 >= 0 && e10 < 16 ? e10 + 1 : 1; digits <= 17; ++digits) {
     double x = x0;
     for (int k = 0; k <= 8; ++k) {  // x0, then alternately above and below it
       if (k > 0) {

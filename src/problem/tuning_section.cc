@@ -6,11 +6,7 @@
 namespace quadtune::problem::internal {
 
 namespace {
-std::string Num(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
+std::string Num(double v) { return internal::ShortestRoundTrip(v); }
 }  // namespace
 
 void ReadTuning(YamlReader& r, const YAML::Node& n, const std::string& path,

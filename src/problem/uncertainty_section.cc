@@ -13,11 +13,7 @@ using assure::Family;
 using assure::Target;
 using assure::UncertainParameter;
 
-std::string Num(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
+std::string Num(double v) { return internal::ShortestRoundTrip(v); }
 
 /// For messages: the shortest form that reads as the user wrote it.
 std::string Short(double v) {

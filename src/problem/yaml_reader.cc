@@ -502,4 +502,20 @@ bool ParseYaml(const std::string& text, const std::string& expected, YamlReader*
   return true;
 }
 
+std::string ShortestRoundTrip(double v) {
+  char buf[40];
+  if (std::isfinite(v)) {
+    // %g writes an exponent once the decimal exponent reaches the precision (900 at 1 digit is
+    // 9e+02): at least enough digits for the integer part, up to 1e16.
+    const int e10 = v == 0.0 ? 0 : static_cast<int>(std::floor(std::log10(std::fabs(v))));
+    const int least = e10 >= 0 && e10 < 16 ? e10 + 1 : 1;
+    for (int digits = least; digits < 17; ++digits) {
+      std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+      if (std::strtod(buf, nullptr) == v) return buf;
+    }
+  }
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
 }  // namespace quadtune::problem::internal

@@ -16,6 +16,10 @@
 
 namespace quadtune::problem::internal {
 
+/// The shortest decimal text (%.Ng, N = 1..17) that reads back as exactly `v`: a saved problem
+/// says 4.34, not 4.3399999999999999, and still loads back bit for bit.
+[[nodiscard]] std::string ShortestRoundTrip(double v);
+
 class YamlReader {
  public:
   explicit YamlReader(std::string file) : file_(std::move(file)) {}

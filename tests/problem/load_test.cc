@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -19,6 +20,7 @@
 #include "control/dob_dsc_controller.h"
 #include "integration/quadtune_process.h"
 #include "problem/problem.h"
+#include "problem/yaml_reader.h"
 #include "test_utils/paper_problem.h"
 
 namespace quadtune::problem {
@@ -821,6 +823,42 @@ TEST(ProblemRotors, IdealProblemsSaveWithoutTheNewKeys) {
   for (const char* key : {"layout:", "rotor_speed_min:", "motor_time_constant:", "actuation:"}) {
     EXPECT_EQ(text.find(key), std::string::npos) << key;
   }
+}
+
+}  // namespace
+}  // namespace quadtune::problem
+
+namespace quadtune::problem {
+namespace {
+
+TEST(ProblemSave, NumbersAreWrittenInTheirShortestFormThatReadsBackExactly) {
+  // What a user wrote comes back as written (issue: check printed 4.3399999999999999).
+  EXPECT_EQ(internal::ShortestRoundTrip(4.34), "4.34");
+  EXPECT_EQ(internal::ShortestRoundTrip(0.1), "0.1");
+  EXPECT_EQ(internal::ShortestRoundTrip(900), "900");  // not 9e+02
+  EXPECT_EQ(internal::ShortestRoundTrip(20000000), "20000000");
+  EXPECT_EQ(internal::ShortestRoundTrip(1e-5), "1e-05");
+  EXPECT_EQ(internal::ShortestRoundTrip(0.0), "0");
+  EXPECT_EQ(internal::ShortestRoundTrip(-2.5), "-2.5");
+  // A number that needs all 17 digits keeps them, and every double reads back bit for bit.
+  EXPECT_EQ(std::strtod(internal::ShortestRoundTrip(0.1 + 0.2).c_str(), nullptr), 0.1 + 0.2);
+  std::uint64_t x = 0x9E3779B97F4A7C15ull;
+  for (int i = 0; i < 20000; ++i) {
+    x ^= x << 13;
+    x ^= x >> 7;
+    x ^= x << 17;
+    double v;
+    std::memcpy(&v, &x, sizeof v);
+    if (!std::isfinite(v)) continue;
+    const std::string s = internal::ShortestRoundTrip(v);
+    ASSERT_EQ(std::strtod(s.c_str(), nullptr), v) << s;
+    ASSERT_LE(s.size(), 24u) << s;
+  }
+  // The resolved problem loads back equal, and is shorter than at 17 digits throughout.
+  const Problem p = LoadProblemFile("problems/smoke.yaml");
+  const std::string saved = SaveProblemString(p);
+  EXPECT_EQ(LoadProblemString(saved, "saved.yaml"), p);
+  EXPECT_NE(saved.find("mass: 4.34\n"), std::string::npos) << saved;
 }
 
 }  // namespace
