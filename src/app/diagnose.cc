@@ -8,6 +8,8 @@
 
 #include "cost/objective.h"
 #include "model/rotors.h"
+#include "tune/problem_objective.h"
+#include "tune/search_space.h"
 #include "scenario/reference.h"
 
 namespace quadtune::app {
@@ -102,6 +104,27 @@ Diagnosis Diagnose(const problem::Problem& problem) {
     out.warnings.push_back({"airframe", "the rotors hover at " + Num(100 * auth.hover_speed_share) +
                                             "% of their speed limit (more than " + Num(100 * kMaxHoverSpeedShare) +
                                             "%): attitude control will saturate them"});
+  }
+
+  // The tuning section against the problem's own gains: what `tune` refuses unless --gains
+  // brings other gains.
+  if (problem.tuning.present && !problem.tuning.parameters.empty()) {
+    const tune::SearchSpace space(problem.tuning.parameters);
+    if (space.Validate(problem.controller, "tuning.gains.").empty()) {
+      const Eigen::VectorXd x0 = space.Extract(problem.controller);
+      for (int i = 0; i < space.size(); ++i) {
+        const tune::Parameter& q = space.parameters()[static_cast<std::size_t>(i)];
+        if (x0[i] < q.min || x0[i] > q.max) {
+          out.warnings.push_back({"tuning.gains." + q.block, "the problem's " + q.name + " = " + Num(x0[i]) +
+                                                                 " lies outside the box [" + Num(q.min) + ", " +
+                                                                 Num(q.max) + "]: tune refuses to start there "
+                                                                 "(widen the box, change the gain, or tune with --gains)"});
+        }
+      }
+      for (const ValidationError& e : tune::StructuralBoxErrors(problem.controller, space, "tuning.gains.")) {
+        if (!e.key_path.ends_with(".min")) out.warnings.push_back({e.key_path, e.message + ": tune refuses it"});
+      }
+    }
   }
 
   const double dt_sample = problem.simulation.sample_period;

@@ -21,14 +21,21 @@ tune::ProgressFn ConsoleProgress(bool quiet, const char* label) {
     if (quiet) return;
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-    const double rate = pr.evaluations / std::max(elapsed, 1e-9);
-    const double eta = (pr.budget - pr.evaluations) / std::max(rate, 1e-9);
-    const int tenth = pr.budget > 0 ? 10 * pr.evaluations / pr.budget : 0;
+    // The rate and ETA count computed evaluations only: replayed ones (--resume) cost nothing
+    // and would make the rate absurd. The budget shown is never below what was done (a
+    // stage's last generation or a restart may end a little past its share).
+    const int computed = pr.evaluations - pr.replayed;
+    const int budget = std::max(pr.budget, pr.evaluations);
+    const double rate = computed / std::max(elapsed, 1e-9);
+    const int tenth = budget > 0 ? 10 * pr.evaluations / budget : 0;
     if (!tty && tenth == *last_tenth) return;
     *last_tenth = tenth;
-    std::fprintf(stderr, "%s[%s] evaluations %d/%d  %s %.6g  %.1f/s  ETA %.0f s%s",
-                 tty ? "\r" : "", pr.stage.c_str(), pr.evaluations, pr.budget, label,
-                 pr.best_cost, rate, std::max(0.0, eta), tty ? "   " : "\n");
+    char eta[48] = "ETA n/a";
+    if (computed > 0) std::snprintf(eta, sizeof eta, "ETA %.0f s", std::max(0.0, (budget - pr.evaluations) / rate));
+    char replayed[48] = "";
+    if (pr.replayed > 0) std::snprintf(replayed, sizeof replayed, " (%d from the journal)", pr.replayed);
+    std::fprintf(stderr, "%s[%s] evaluations %d/%d%s  %s %.6g  %.1f/s  %s%s", tty ? "\r" : "", pr.stage.c_str(),
+                 pr.evaluations, budget, replayed, label, pr.best_cost, rate, eta, tty ? "   " : "\n");
   };
 }
 

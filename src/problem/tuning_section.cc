@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "tune/problem_objective.h"
+
 namespace quadtune::problem::internal {
 
 namespace {
@@ -78,8 +80,19 @@ void ReadTuning(YamlReader& r, const YAML::Node& n, const std::string& path,
         t->parameters.push_back(q);
       }
     }
-    r.AddLocated(tune::SearchSpace(t->parameters).Validate(controller, gp + "."));
+    const tune::SearchSpace space(t->parameters);
+    const std::vector<ValidationError> box_errors = space.Validate(controller, gp + ".");
+    r.AddLocated(box_errors);
     if (t->parameters.empty()) r.Error(gains, gp, "expected at least one tuned gain");
+    // What `tune` would refuse whatever the gains it starts from, refused here (so `check`
+    // says it, with the line): a box whose lower end breaks Theorem 1's structural conditions.
+    // The start inside the box and the fixed gains depend on --gains; check warns about them
+    // (app/diagnose.cc).
+    if (box_errors.empty() && !t->parameters.empty()) {
+      std::vector<ValidationError> structural = tune::StructuralBoxErrors(controller, space, gp + ".");
+      std::erase_if(structural, [](const ValidationError& e) { return !e.key_path.ends_with(".min"); });
+      r.AddLocated(structural);
+    }
   } else if (r.Has(n, "gains")) {
     r.Error(gains, gp, "expected a mapping of gain names to {min, max, scale, tie}");
   }

@@ -2,6 +2,8 @@
 
 #include <omp.h>
 
+#include <cstdio>
+#include <limits>
 #include <algorithm>
 #include <cmath>
 
@@ -58,21 +60,31 @@ std::vector<ValidationError> StructuralBoxErrors(const control::ControllerSpec& 
     }
     for (const auto& b : control::GainBlocks(&low)) {
       if (b.name != c.block) continue;
-      for (int i = 0; i < b.size; ++i) {
-        if (!(b.data[i] > c.bound)) {
+      // One error per block and kind (tuned or fixed), naming every entry that fails.
+      for (const bool want_tuned : {true, false}) {
+        std::string entries;
+        double lowest = std::numeric_limits<double>::infinity();
+        for (int i = 0; i < b.size; ++i) {
+          if (b.data[i] > c.bound) continue;
           bool tuned = false;
           for (const auto& p : space.parameters())
             tuned = tuned || (p.block == c.block &&
                               std::find(p.components.begin(), p.components.end(), i) !=
                                   p.components.end());
-          errors.push_back(
-              {.key_path = prefix + c.block + (tuned ? ".min" : ""),
-               .message = std::string("Theorem 1 needs ") + c.block + " > " +
-                          (c.strict_zero ? "0" : "1/2") + " (" + c.block + "* = " + c.block +
-                          (c.strict_zero ? "" : " - I/2") + " > 0 in (32)); " +
-                          (tuned ? "the search box admits " : "the fixed gain is ") +
-                          std::to_string(b.data[i]) + " for entry " + std::to_string(i)});
+          if (tuned != want_tuned) continue;
+          entries += (entries.empty() ? "" : ", ") + std::to_string(i);
+          lowest = std::min(lowest, b.data[i]);
         }
+        if (entries.empty()) continue;
+        char value[32];
+        std::snprintf(value, sizeof value, "%.10g", lowest);
+        errors.push_back(
+            {.key_path = prefix + c.block + (want_tuned ? ".min" : ""),
+             .message = std::string("Theorem 1 needs ") + c.block + " > " + (c.strict_zero ? "0" : "1/2") +
+                        " (" + c.block + "* = " + c.block + (c.strict_zero ? "" : " - I/2") + " > 0 in (32)); " +
+                        (want_tuned ? "the search box admits " : "the fixed gain is ") + value +
+                        (entries.find(',') != std::string::npos ? " for entries " : " for entry ") + entries +
+                        (want_tuned ? ": raise min above " + std::string(c.strict_zero ? "0" : "0.5") : "")});
       }
     }
   }

@@ -80,6 +80,7 @@ struct Shared {
   int budget = 0;
   std::mutex mutex;  // guards done, best, progress calls
   int done = 0;
+  int replayed = 0;  // of done, from the journal
   double best = std::numeric_limits<double>::infinity();
 };
 
@@ -175,8 +176,9 @@ class StartContext {
     {
       std::lock_guard<std::mutex> lock(s_->mutex);
       ++s_->done;
+      if (replay) ++s_->replayed;
       if (e.feasible) s_->best = std::min(s_->best, e.cost);
-      if (s_->progress) s_->progress({s_->done, s_->budget, s_->best, stage_result_->algorithm});
+      if (s_->progress) s_->progress({s_->done, s_->budget, s_->replayed, s_->best, stage_result_->algorithm});
     }
     cache_.insert(cache_.begin(), {u, std::move(e)});
     if (cache_.size() > 4) cache_.pop_back();
@@ -516,7 +518,15 @@ void RunCeresStage(StartContext* ctx, int budget, StageResult* r) {
   options.minimizer_progress_to_stdout = false;
   ceres::Solver::Summary summary;
   ceres::Solve(options, &problem, &summary);
-  r->termination = std::string("CERES_") + ceres::TerminationTypeToString(summary.termination_type);
+  // A residual that returns false (the budget spent, a stop, a failed run) ends Ceres with
+  // FAILURE even when the point it holds is fine; say which of these it was.
+  if (summary.termination_type == ceres::FAILURE && (budget_left <= 0 || ctx->Stopped())) {
+    r->termination = ctx->Stopped() ? "FORCED_STOP" : "MAXEVAL_REACHED";
+  } else if (summary.termination_type == ceres::FAILURE) {
+    r->termination = "CERES_FAILURE (a closed-loop run failed inside Ceres' step; the best point is kept)";
+  } else {
+    r->termination = std::string("CERES_") + ceres::TerminationTypeToString(summary.termination_type);
+  }
   // Keep the refined point only if it improves the objective and stays feasible: evaluate it
   // (the best-so-far bookkeeping in Evaluate() does the keeping).
   Eigen::VectorXd uf(n);

@@ -109,6 +109,7 @@ struct StartResult {
 struct Progress {
   int evaluations = 0;  ///< Done so far, all starts.
   int budget = 0;
+  int replayed = 0;     ///< Of `evaluations`, read back from the journal (no time spent).
   double best_cost = std::numeric_limits<double>::infinity();
   std::string stage;
 };

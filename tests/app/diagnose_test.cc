@@ -107,6 +107,12 @@ TEST(Diagnose, EachPlantedPitfallWarnsAtItsKeyAndSaysWhatToChange) {
   EXPECT_TRUE(HasWarning(Diagnose(torque), "scenarios[0].torque_disturbance", "axis x reaches"));
 }
 
+TEST(Diagnose, GainsOutsideTheirTuningBoxWarnBecauseTuneRefusesThem) {
+  problem::Problem p = CircleProblem(2.0, 1.0);
+  p.controller.dob_dsc.K1 = Eigen::Vector3d::Constant(30.0);  // the box is [0.6, 20]
+  EXPECT_TRUE(HasWarning(Diagnose(p), "tuning.gains.K1", "lies outside the box [0.6, 20]")) << FormatDiagnosis(Diagnose(p));
+}
+
 TEST(Diagnose, ThePrintedDiagnosisIsCommentsSoChecksOutputStillLoads) {
   problem::Problem p = CircleProblem(2.0, 1.5);
   p.scenarios[0].initial.p_dot.setZero();  // a warning in the text too

@@ -861,5 +861,24 @@ TEST(ProblemSave, NumbersAreWrittenInTheirShortestFormThatReadsBackExactly) {
   EXPECT_NE(saved.find("mass: 4.34\n"), std::string::npos) << saved;
 }
 
+
+TEST(ProblemSave, ABoxBelowTheStructuralConditionsIsRefusedAtLoadOnceWithItsLine) {
+  // check accepted it and tune refused it, once per entry, without a line (issue).
+  std::string text = ReadText("problems/smoke.yaml");
+  const std::string from = "K1: {min: 0.6, max: 20, scale: log, tie: all}";
+  ASSERT_NE(text.find(from), std::string::npos);
+  text.replace(text.find(from), from.size(), "K1: {min: 0.3, max: 20, scale: log, tie: all}");
+  try {
+    (void)LoadProblemString(text, "box.yaml");
+    FAIL() << "loaded";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("box.yaml:"), std::string::npos) << m;
+    EXPECT_NE(m.find("tuning.gains.K1.min: Theorem 1 needs K1 > 1/2"), std::string::npos) << m;
+    EXPECT_NE(m.find("admits 0.3 for entries 0, 1, 2"), std::string::npos) << m;
+    EXPECT_EQ(m.find("entry 1"), std::string::npos) << m;  // one error, not one per entry
+  }
+}
+
 }  // namespace
 }  // namespace quadtune::problem

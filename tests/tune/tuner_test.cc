@@ -101,6 +101,56 @@ TEST(TunerTest, CeresStageSolvesALeastSquaresProblem) {
   EXPECT_EQ(s.stages[0].termination.rfind("CERES_", 0), 0u);
 }
 
+TEST(TunerTest, ACeresStageThatSpendsItsBudgetSaysSoNotFailure) {
+  // Rosenbrock's residuals: 3 evaluations cannot finish the first residual and Jacobian (5).
+  const ObjectiveFn f = [](const Eigen::VectorXd& x, bool) {
+    Evaluation e;
+    e.residuals = {x[0] - 1.0, 10.0 * (x[1] - x[0] * x[0])};
+    e.cost = 0.5 * (e.residuals[0] * e.residuals[0] + e.residuals[1] * e.residuals[1]);
+    e.feasible = true;
+    return e;
+  };
+  const TuneSummary s = Tune(f, Box(2, -2, 2), Eigen::Vector2d(-1.5, 1.5), Stages({{"ceres", 3}}), nullptr,
+                             nullptr, nullptr);
+  EXPECT_EQ(s.stages[0].termination.find("FAILURE"), std::string::npos) << s.stages[0].termination;
+  EXPECT_LE(s.evaluations, 4);  // the initial point and the stage's 3
+}
+
+/// Remembers every record and replays them: a second run over it computes nothing.
+class MemoryLog : public EvaluationLog {
+ public:
+  std::optional<Evaluation> Replay(int start, int index, const Eigen::VectorXd&) override {
+    for (const EvaluationRecord& r : records_) {
+      if (r.start == start && r.index == index) return r.evaluation;
+    }
+    return std::nullopt;
+  }
+  void Record(const EvaluationRecord& record) override { records_.push_back(record); }
+
+ private:
+  std::vector<EvaluationRecord> records_;
+};
+
+TEST(TunerTest, ProgressCountsReplayedEvaluationsApart) {
+  // The console's rate and ETA count computed evaluations only; a resumed run reports how many
+  // came from the journal (issue: "9398.3/s ETA 0 s" during --resume).
+  const ObjectiveFn f = [](const Eigen::VectorXd& x, bool) {
+    Evaluation e;
+    e.cost = x.squaredNorm();
+    e.feasible = true;
+    return e;
+  };
+  MemoryLog log;
+  Progress last;
+  const ProgressFn progress = [&](const Progress& p) { last = p; };
+  (void)Tune(f, Box(2, -1, 1), Eigen::Vector2d(0.5, 0.5), Stages({{"LN_COBYLA", 30}}), &log, nullptr, progress);
+  EXPECT_EQ(last.replayed, 0);
+  const int first = last.evaluations;
+  (void)Tune(f, Box(2, -1, 1), Eigen::Vector2d(0.5, 0.5), Stages({{"LN_COBYLA", 30}}), &log, nullptr, progress);
+  EXPECT_EQ(last.evaluations, first);
+  EXPECT_EQ(last.replayed, first);
+}
+
 // A stochastic global stage from several starts: the summary must not depend on threads.
 TEST(TunerTest, SameResultForOneAndTwoThreads) {
   const ObjectiveFn rastrigin = [](const Eigen::VectorXd& x, bool) {
