@@ -87,10 +87,10 @@ tuning:
   scenarios: worst
   starts: 1
   seed: 1
-  stages:                                 # constraint-aware solvers: ISRES, then COBYLA
-    - {algorithm: GN_ISRES, evaluations: 300}
-    - {algorithm: LN_COBYLA, evaluations: 150}
-    - {algorithm: ceres, evaluations: 50}
+  # The default search (no stages: list): IPOP-CMA-ES ranked by feasibility, then a minimax
+  # polish. The shipped gains in problems/tuned/ came from an earlier explicit chain
+  # (GN_ISRES 300 -> LN_COBYLA 150 -> ceres 50), which is weaker (README, reports/bench/peers.md).
+  evaluations: 500
 scenarios:
   - name: climbing_circle
     reference:

@@ -6,7 +6,6 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <regex>
 #include <string>
 
 #include "integration/quadtune_process.h"
@@ -115,9 +114,16 @@ TEST(NewAirframeCli, AnInfeasibleTuneSaysWhichHardGoalWhereWhenAndWhatWouldChang
                                 work.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   // The pitfall of the issue: the path already at speed, the vehicle at rest.
+  // Plain string edits, not std::regex: gcc 12 at -O1 (the asan preset) reports a false
+  // maybe-uninitialized inside <regex>, which -Werror turns into a build failure.
   std::string yaml = ReadText(file);
-  yaml = std::regex_replace(yaml, std::regex("p_dot: \\[[^\\]]*\\]"), "p_dot: [0, 0, 0]");
-  yaml = std::regex_replace(yaml, std::regex("q_deg: \\[[^\\]]*\\]"), "q_deg: [0, 0, 0]");
+  for (const std::string key : {"p_dot: [", "q_deg: ["}) {
+    for (std::size_t at = yaml.find(key); at != std::string::npos; at = yaml.find(key, at + 1)) {
+      const std::size_t end = yaml.find(']', at);
+      ASSERT_NE(end, std::string::npos);
+      yaml.replace(at, end + 1 - at, key + "0, 0, 0]");
+    }
+  }
   WriteText(file, yaml);
   r = RunQuadtune({"check", file}, work.path());
   EXPECT_EQ(r.exit_code, 0);

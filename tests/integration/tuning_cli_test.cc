@@ -1,6 +1,8 @@
 // End to end: the default search of `quadtune tune` (no stages list) and `quadtune evaluate`,
 // the objective as a line protocol for outside optimisers.
 #include <algorithm>
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -154,6 +156,52 @@ TEST(Evaluate, ABadLineIsAnInputErrorNamingTheLineAfterTheGoodOnesAreAnswered) {
       {"evaluate", (SourceDir() / "problems" / "smoke.yaml").string(), "--threads", "1"}, tmp.path(), in);
   EXPECT_EQ(o.exit_code, 2);
   EXPECT_NE(o.err.find("stdin:1: coordinate 7 is 1.5; expected u in [0, 1]"), std::string::npos) << o.err;
+}
+
+}  // namespace
+}  // namespace quadtune
+
+namespace quadtune {
+namespace {
+
+/// The number in column `column` (1-based, after the label) of the README table row that
+/// starts with `label`: its leading decimal ("0.835 (499 evaluations, ...)" -> 0.835).
+double ReadmeNumber(const std::string& label, int column) {
+  const std::string readme = testing::ReadText(testing::SourceDir() / "README.md");
+  const std::size_t at = readme.find("\n" + label);
+  if (at == std::string::npos) {
+    ADD_FAILURE() << "README.md has no row starting with " << label;
+    return std::nan("");
+  }
+  const std::string row = readme.substr(at + 1, readme.find('\n', at + 1) - at - 1);
+  std::size_t p = 0;
+  for (int k = 0; k < column; ++k) p = row.find('|', p + 1);
+  if (p == std::string::npos) {
+    ADD_FAILURE() << "no column " << column << " in " << row;
+    return std::nan("");
+  }
+  const std::string cell = row.substr(p + 1);
+  const std::size_t digit = cell.find_first_of("0123456789");
+  return std::strtod(cell.c_str() + (digit == std::string::npos ? 0 : digit), nullptr);
+}
+
+TEST(TuneCliDocumented, TheReadmesDefaultSearchResultForQuad450IsWhatTuneGives) {
+  // The README's tuning results are a command and its number; a change of the search path
+  // that moves the number fails here, so the README is re-measured with it (issue: the
+  // crazyflie command no longer reproduced its shipped result, and nothing noticed).
+  QUADTUNE_REQUIRE_BINARY();
+  const double documented = ReadmeNumber("| `quadtune tune ... --budget 500 --threads 1` (default search)", 2);
+  ASSERT_TRUE(std::isfinite(documented));
+  TempDir work;
+  const ProcessResult r = RunQuadtune({"tune", (SourceDir() / "problems" / "quad_450.yaml").string(), "--out",
+                                       (work / "t").string(), "--budget", "500", "--threads", "1", "--quiet",
+                                       "--no-report"},
+                                      work.path());
+  ASSERT_TRUE(r.exited) << r.Describe();
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json t = json::parse(Read(work / "t" / "tune.json"));
+  // The README writes three decimals: half a unit of the third.
+  EXPECT_NEAR(t["best_cost"].get<double>(), documented, 0.0005);
 }
 
 }  // namespace
