@@ -15,7 +15,7 @@ namespace quadtune::cli {
 namespace {
 
 struct CertifyMapArgs {
-  std::string problem_file, gains_file, out_dir = "out/certify-map";
+  std::string problem_file, gains_file, out_dir;  ///< --out; empty: out/NAME/certify-map (DefaultOutDir)
   std::string x = "Gamma1", y = "Gamma2";
   std::vector<double> x_range, y_range;
   long long grid = 4, threads = 0, search = 300;
@@ -23,9 +23,10 @@ struct CertifyMapArgs {
   bool force = false;  ///< --force: replace an earlier run in --out
 };
 
-int RunCertifyMapCommand(const CertifyMapArgs& a, Context& ctx) {
+int RunCertifyMapCommand(CertifyMapArgs a, Context& ctx) {
   app::CertifyMapInput in;
   in.problem = LoadProblemWithGains(a.problem_file, a.gains_file);
+  if (a.out_dir.empty()) a.out_dir = DefaultOutDir(in.problem.name, "certify-map");
   in.x_gain = a.x;
   in.y_gain = a.y;
   if (!a.x_range.empty()) {
@@ -94,8 +95,7 @@ void AddCertifyMapCommand(CLI::App& app, Context& ctx) {
                   "Candidates of the quadratic certificate's search for N per point (verify "
                   "--theorem quadratic uses 1500; fewer is faster and may prove less)")
       ->capture_default_str();
-  cmd->add_option("--out", args->out_dir, "Output directory (created if missing)")
-      ->capture_default_str();
+  cmd->add_option("--out", args->out_dir, "Output directory, created if missing (default out/NAME/certify-map, NAME the problem's name)");
   cmd->add_option("--threads", args->threads,
                   "Threads over the grid points (0: all cores; the map is the same for any count)")
       ->capture_default_str();

@@ -163,6 +163,10 @@ void AddNoReportFlag(CLI::App* cmd, bool* no_report) {
                 "DIR writes them later)");
 }
 
+std::string DefaultOutDir(const std::string& problem_name, const std::string& command) {
+  return "out/" + problem_name + "/" + command;  // names are safe file names (load.cc CheckName)
+}
+
 void AddForceFlag(CLI::App* cmd, bool* force) {
   cmd->add_flag("--force", *force,
                 "Replace the files of an earlier run in --out (without it, a directory that holds "

@@ -64,6 +64,10 @@ int CheckedThreads(long long threads, bool zero_means_all = true);
 /// fraction, no wrap-around); empty text means "the problem's seed" (nullopt).
 std::optional<std::uint64_t> ParseSeed(const std::string& text);
 
+/// The default run directory of a command: out/NAME/COMMAND, so that runs of different problems
+/// and commands never share one.
+std::string DefaultOutDir(const std::string& problem_name, const std::string& command);
+
 /// Loads the problem and, if `gains_file` is not empty, replaces its controller by the file's.
 problem::Problem LoadProblemWithGains(const std::string& problem_file,
                                       const std::string& gains_file);

@@ -18,7 +18,7 @@ namespace {
 constexpr std::size_t kMaxViolationFiles = 20;
 
 struct GuaranteeArgs {
-  std::string problem_file, gains_file, out_dir = "out/guarantee";
+  std::string problem_file, gains_file, out_dir;  ///< --out; empty: out/NAME/guarantee (DefaultOutDir)
   long long threads = 0;
   std::optional<double> epsilon, beta;
   std::optional<long long> violations;
@@ -27,9 +27,10 @@ struct GuaranteeArgs {
   bool force = false;  ///< --force: replace an earlier run in --out
 };
 
-int RunGuaranteeCommand(const GuaranteeArgs& a, Context& ctx) {
+int RunGuaranteeCommand(GuaranteeArgs a, Context& ctx) {
   app::GuaranteeInput in;
   in.problem = LoadProblemWithGains(a.problem_file, a.gains_file);
+  if (a.out_dir.empty()) a.out_dir = DefaultOutDir(in.problem.name, "guarantee");
   in.threads = CheckedThreads(a.threads);
   in.epsilon = a.epsilon;
   in.beta = a.beta;
@@ -106,7 +107,7 @@ void AddGuaranteeCommand(CLI::App& app, Context& ctx) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--gains", args->gains_file, "Judge these gains instead of the problem's")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--out", args->out_dir, "Run directory")->capture_default_str();
+  cmd->add_option("--out", args->out_dir, "Run directory (default out/NAME/guarantee, NAME the problem's name)");
   cmd->add_option("--threads", args->threads, "Threads (0: all cores); results do not depend on it")
       ->capture_default_str();
   cmd->add_option("--epsilon", args->epsilon, "Violating share E to bound, in (0, 1)");

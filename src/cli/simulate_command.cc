@@ -18,7 +18,7 @@ namespace {
 struct SimulateArgs {
   std::string problem_file;
   std::string gains_file;
-  std::string out_dir = "out/simulate";
+  std::string out_dir;  ///< --out; empty: out/NAME/simulate (DefaultOutDir)
   std::string scenario;
   bool no_report = false;
   bool force = false;  ///< --force: replace an earlier run in --out
@@ -42,8 +42,9 @@ std::string Summary(const report::ScenarioMetrics& r, const std::string& trace_f
   return buf;
 }
 
-int RunSimulate(const SimulateArgs& a, Context& ctx) {
+int RunSimulate(SimulateArgs a, Context& ctx) {
   problem::Problem p = LoadProblemWithGains(a.problem_file, a.gains_file);
+  if (a.out_dir.empty()) a.out_dir = DefaultOutDir(p.name, "simulate");
   std::vector<const scenario::Scenario*> chosen;
   for (const auto& s : p.scenarios) {
     if (a.scenario.empty() || s.name == a.scenario) chosen.push_back(&s);
@@ -121,8 +122,7 @@ void AddSimulateCommand(CLI::App& app, Context& ctx) {
                   "Gains file (controller: {type, gains}) replacing the problem's gains, e.g. the "
                   "gains.yaml that 'quadtune tune' writes")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--out", args->out_dir, "Output directory (created if missing)")
-      ->capture_default_str();
+  cmd->add_option("--out", args->out_dir, "Output directory, created if missing (default out/NAME/simulate, NAME the problem's name)");
   cmd->add_option("--scenario", args->scenario, "Simulate only the scenario with this name");
   AddNoReportFlag(cmd, &args->no_report);
   AddForceFlag(cmd, &args->force);

@@ -16,16 +16,17 @@ namespace quadtune::cli {
 namespace {
 
 struct StressArgs {
-  std::string problem_file, gains_file, out_dir = "out/stress";
+  std::string problem_file, gains_file, out_dir;  ///< --out; empty: out/NAME/stress (DefaultOutDir)
   long long threads = 0;
   long long budget = 0;
   std::string seed;
   bool resume = false, quiet = false, no_report = false, force = false;
 };
 
-int RunStressCommand(const StressArgs& a, Context& ctx) {
+int RunStressCommand(StressArgs a, Context& ctx) {
   app::StressInput in;
   in.problem = LoadProblemWithGains(a.problem_file, a.gains_file);
+  if (a.out_dir.empty()) a.out_dir = DefaultOutDir(in.problem.name, "stress");
   (void)app::RequirementsOf(in.problem);  // the section must exist before a directory is made
   in.threads = CheckedThreads(a.threads);
   if (a.budget != 0) in.budget = a.budget;
@@ -104,7 +105,7 @@ void AddStressCommand(CLI::App& app, Context& ctx) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--gains", args->gains_file, "Stress these gains instead of the problem's")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--out", args->out_dir, "Run directory")->capture_default_str();
+  cmd->add_option("--out", args->out_dir, "Run directory (default out/NAME/stress, NAME the problem's name)");
   cmd->add_option("--threads", args->threads, "Threads (0: all cores); results do not depend on it")
       ->capture_default_str();
   cmd->add_option("--budget", args->budget,

@@ -34,7 +34,7 @@ using nlohmann::ordered_json;
 struct TuneArgs {
   std::string problem_file;
   std::string gains_file;
-  std::string out_dir = "out/tune";
+  std::string out_dir;  ///< --out; empty: out/NAME/tune (DefaultOutDir)
   long long threads = 0;
   long long budget = 0;
   std::string seed;
@@ -54,8 +54,9 @@ ordered_json StageJson(const tune::StageResult& s) {
           {"best_cost", Num(s.best_cost)}};
 }
 
-int RunTune(const TuneArgs& a, Context& ctx) {
+int RunTune(TuneArgs a, Context& ctx) {
   problem::Problem p = LoadProblemWithGains(a.problem_file, a.gains_file);
+  if (a.out_dir.empty()) a.out_dir = DefaultOutDir(p.name, "tune");
   if (!p.tuning.present) {
     throw InputError(a.problem_file + ": tuning: missing section; `quadtune tune` needs "
                      "tuning: {gains, goals} (see problems/quad_450.yaml)");
@@ -370,7 +371,7 @@ void AddTuneCommand(CLI::App& app, Context& ctx) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--gains", args->gains_file, "Start from these gains instead of the problem's")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--out", args->out_dir, "Run directory")->capture_default_str();
+  cmd->add_option("--out", args->out_dir, "Run directory (default out/NAME/tune, NAME the problem's name)");
   cmd->add_option("--threads", args->threads, "Threads (0: all cores); results do not depend on it")
       ->capture_default_str();
   cmd->add_option("--budget", args->budget,

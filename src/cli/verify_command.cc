@@ -22,7 +22,7 @@ struct VerifyArgs {
   std::string mode;
   std::string evidence;
   std::string theorem = "theorem1";
-  std::string out_dir = "out/verify";
+  std::string out_dir;  ///< --out; empty: out/NAME/verify (DefaultOutDir)
   long long threads = 1;
   long long search = -1;  ///< -1: the default of QuadraticOptions.
   bool no_report = false;
@@ -68,8 +68,9 @@ int RunVerifyQuadratic(const VerifyArgs& a, const problem::Problem& p,
   return cert.verdict == "certified" ? kExitOk : kExitNegative;
 }
 
-int RunVerify(const VerifyArgs& a, Context& ctx) {
+int RunVerify(VerifyArgs a, Context& ctx) {
   problem::Problem p = LoadProblemWithGains(a.problem_file, a.gains_file);
+  if (a.out_dir.empty()) a.out_dir = DefaultOutDir(p.name, "verify");
   if (p.controller.type != "dob_dsc") {
     throw InputError("controller.type: Theorem 1 is about the DOB-DSC law; got '" +
                      p.controller.type + "' (verify needs type dob_dsc)");
@@ -155,8 +156,7 @@ void AddVerifyCommand(CLI::App& app, Context& ctx) {
   cmd->add_option("--search", args->search,
                   "with --theorem quadratic: candidates of the search for the Lyapunov function "
                   "(default 1500; 0 keeps Q = I; a shorter search is a prefix of a longer one)");
-  cmd->add_option("--out", args->out_dir, "Output directory (created if missing)")
-      ->capture_default_str();
+  cmd->add_option("--out", args->out_dir, "Output directory, created if missing (default out/NAME/verify, NAME the problem's name)");
   cmd->add_option("--threads", args->threads,
                   "OpenMP threads (the certificate is the same for any count)")
       ->capture_default_str();
