@@ -80,6 +80,21 @@ TEST(NewAirframeCli, InitCheckTuneVerifyReportOnAGeneratedQuad) {
   EXPECT_TRUE(fs::exists(fs::path(verify_dir) / "report.html"));
 }
 
+TEST(NewAirframeCli, WithoutOutACommandWritesToOutNameCommand) {
+  // One default directory per problem and command: two problems never share a run directory.
+  QUADTUNE_REQUIRE_BINARY();
+  ASSERT_TRUE(fs::path(testing::QuadtuneBinary()).is_absolute());
+  TempDir work, capture;
+  ProcessResult r = RunQuadtune({"init", "--mass", "1.2", "--arm-length", "0.2", "--name", "small", "--mission", "hover"},
+                                capture.path(), "/dev/null", work.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(work / "small.yaml"));
+  r = RunQuadtune({"simulate", "small.yaml", "--no-report"}, capture.path(), "/dev/null", work.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(work / "out" / "small" / "simulate" / "metrics.json"));
+  EXPECT_TRUE(Contains(r.out, "out/small/simulate/metrics.json")) << r.out;
+}
+
 TEST(NewAirframeCli, InitRefusesBadNumbersAndAnExistingFileAndWritesNothing) {
   QUADTUNE_REQUIRE_BINARY();
   TempDir work;

@@ -149,12 +149,15 @@ inline std::string ShellQuote(const std::string& s) {
 /// directory the test inspects for left-over files). `exec` replaces the shell, so a crash of
 /// quadtune shows as a signal rather than as the shell's exit code 128 + n.
 /// `stdin_file` is what quadtune reads on stdin (/dev/null unless given).
+/// `working_dir`, when given, is the child's working directory (for relative defaults such as
+/// the run directory out/NAME/COMMAND); the binary path must then be absolute.
 inline ProcessResult RunQuadtune(const std::vector<std::string>& args, const fs::path& capture_dir,
-                                 const fs::path& stdin_file = "/dev/null") {
+                                 const fs::path& stdin_file = "/dev/null", const fs::path& working_dir = {}) {
   ProcessResult r;
   const std::string bin = QuadtuneBinary();
   const fs::path out = capture_dir / "stdout.txt", err = capture_dir / "stderr.txt";
-  r.command = "exec " + ShellQuote(bin);
+  r.command = (working_dir.empty() ? std::string() : "cd " + ShellQuote(working_dir.string()) + " && ") + "exec " +
+              ShellQuote(bin);
   for (const auto& a : args) r.command += " " + ShellQuote(a);
   const std::string full = r.command + " <" + ShellQuote(stdin_file.string()) + " >" + ShellQuote(out.string()) + " 2>" +
                            ShellQuote(err.string());
