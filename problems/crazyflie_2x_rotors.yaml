@@ -147,4 +147,4 @@ scenarios:
         - {axis: x, torque_amplitude: 1.5e-4, frequency_hz: 2}
         - {axis: y, torque_amplitude: 1.5e-4, frequency_hz: 1.5, phase_deg: 30}
         - {axis: z, torque_amplitude: 1.0e-5, frequency_hz: 0.5}
-    noise: {q_variance: 1.2e-5, q_dot_variance: 2.7e-5, seed: 7}
+    noise: {q_variance_rad2: 1.2e-5, q_dot_variance_rad2_s2: 2.7e-5, seed: 7}

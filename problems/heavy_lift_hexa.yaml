@@ -159,4 +159,4 @@ scenarios:
         - {axis: x, torque_amplitude: 1.5, frequency_hz: 0.8}
         - {axis: y, torque_amplitude: 1.5, frequency_hz: 0.5, phase_deg: 30}
         - {axis: z, torque_amplitude: 0.3, frequency_hz: 0.3}
-    noise: {q_variance: 1.2e-5, q_dot_variance: 7.6e-5, seed: 7}
+    noise: {q_variance_rad2: 1.2e-5, q_dot_variance_rad2_s2: 7.6e-5, seed: 7}

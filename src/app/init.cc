@@ -327,10 +327,8 @@ InitResult InitProblem(const InitSpec& spec) {
     s += "        - {axis: x, torque_amplitude: " + Num(imbalance) + ", frequency_hz: 3}\n";
     s += "        - {axis: y, torque_amplitude: " + Num(imbalance) + ", frequency_hz: 2, phase_deg: 30}\n";
     if (noisy) {
-      s += "    # ASSUMED: 0.2 deg rms on q and 0.5 deg/s rms on q' (a PX4-class IMU and estimator),\n"
-           "    # given as variances: (0.2 pi/180)^2 rad^2 and (0.5 pi/180)^2 rad^2/s^2.\n";
-      s += "    noise: {q_variance: " + Num(std::pow(0.2 / kDeg, 2)) + ", q_dot_variance: " +
-           Num(std::pow(0.5 / kDeg, 2)) + ", seed: 7}\n";
+      s += "    # ASSUMED: 0.2 deg rms on q and 0.5 deg/s rms on q' (a PX4-class IMU and estimator).\n";
+      s += "    noise: {q_std_deg: 0.2, q_dot_std_deg_s: 0.5, seed: 7}\n";
     }
     return s;
   };

@@ -615,15 +615,55 @@ void ReadScenario(YamlReader& r, const YAML::Node& n, const std::string& path,
   if (r.Has(n, "noise")) {
     const std::string p = path + ".noise";
     const YAML::Node no = n["noise"];
-    if (r.ExpectMap(no, p, {"q_variance", "q_dot_variance", "seed"},
-                    {"q_variance", "q_dot_variance", "seed"})) {
-      r.ReadDouble(no, p, "q_variance", &s->noise.q_variance);
-      r.ReadDouble(no, p, "q_dot_variance", &s->noise.q_dot_variance);
-      r.ReadUint64(no, p, "seed", &s->noise.seed);
-      if (s->noise.q_variance < 0.0) r.ErrorAt(p + ".q_variance", "expected a variance >= 0");
-      if (s->noise.q_dot_variance < 0.0) {
-        r.ErrorAt(p + ".q_dot_variance", "expected a variance >= 0");
+    // Each level is a standard deviation in the units users think in (q_std_deg [deg],
+    // q_dot_std_deg_s [deg/s]) or, where a source states a variance (the paper: 0.001), the
+    // variance with its unit in the key (q_variance_rad2 [rad^2], q_dot_variance_rad2_s2
+    // [rad^2/s^2]). The old unit-less spellings are refused with the new ones.
+    if (r.ExpectMap(no, p,
+                    {"q_std_deg", "q_variance_rad2", "q_dot_std_deg_s", "q_dot_variance_rad2_s2", "seed",
+                     "q_variance", "q_dot_variance"},
+                    {"seed"})) {
+      struct Level {
+        const char* std_key;
+        const char* var_key;
+        const char* old_key;
+        const char* unit;
+        double* variance;
+      };
+      for (const Level& l : {Level{"q_std_deg", "q_variance_rad2", "q_variance", "deg", &s->noise.q_variance},
+                             Level{"q_dot_std_deg_s", "q_dot_variance_rad2_s2", "q_dot_variance", "deg/s",
+                                   &s->noise.q_dot_variance}}) {
+        double v = 0.0;
+        if (r.Has(no, l.old_key)) {
+          std::string hint;
+          if (r.ReadDouble(no, p, l.old_key, &v) && v >= 0.0) {
+            hint = " (this value: " + std::string(l.std_key) + ": " +
+                   internal::ShortestRoundTrip(std::sqrt(v) * 180.0 / 3.141592653589793) + ")";
+          }
+          r.Error(no[l.old_key], p + "." + l.old_key,
+                  std::string("renamed, so that its unit is stated: give the standard deviation in ") + l.unit +
+                      " as " + l.std_key + hint + ", or the variance as " + l.var_key);
+          continue;
+        }
+        const bool has_std = r.Has(no, l.std_key), has_var = r.Has(no, l.var_key);
+        if (has_std && has_var) {
+          r.Error(no[l.var_key], p + "." + l.var_key, std::string("give ") + l.std_key + " or " + l.var_key + ", not both");
+        } else if (has_std) {
+          if (r.ReadDouble(no, p, l.std_key, &v)) {
+            if (v < 0.0) r.ErrorAt(p + "." + l.std_key, "expected a standard deviation >= 0");
+            else *l.variance = internal::VarianceFromStdDeg(v);
+          }
+        } else if (has_var) {
+          if (r.ReadDouble(no, p, l.var_key, &v)) {
+            if (v < 0.0) r.ErrorAt(p + "." + l.var_key, "expected a variance >= 0");
+            else *l.variance = v;
+          }
+        } else {
+          r.Error(no, p, std::string("expected ") + l.std_key + " (the standard deviation in " + l.unit + ") or " +
+                             l.var_key);
+        }
       }
+      r.ReadUint64(no, p, "seed", &s->noise.seed);
     }
   }
   if (r.ReadDouble(n, path, "mass_scale", &s->mass_scale) && !(s->mass_scale > 0.0)) {

@@ -46,6 +46,19 @@ std::string NumThrough(double stored, Load load, Inverse inverse) {
   return Num(x0);
 }
 
+/// A noise level as its standard deviation in degrees when a short decimal of it (at most 8
+/// significant digits: what a user writes) loads back to exactly `variance`, else as the
+/// variance itself (exact by construction, and what a file that states variances said).
+std::string NoiseLevel(double variance, const char* std_key, const char* var_key) {
+  const std::string deg = NumThrough(variance, internal::VarianceFromStdDeg,
+                                     [](double v) { return std::sqrt(v) * 180.0 / kPi; });
+  const bool short_form = deg.find_first_of("eE") == std::string::npos && deg.size() <= 10;
+  if (short_form && internal::VarianceFromStdDeg(std::strtod(deg.c_str(), nullptr)) == variance) {
+    return std::string(std_key) + ": " + deg;
+  }
+  return std::string(var_key) + ": " + Num(variance);
+}
+
 template <typename V>
 std::string Vec(const V& v) {
   std::string s = "[";
@@ -235,8 +248,8 @@ std::string SaveProblemString(const Problem& p) {
       << Vec(sc.initial.q_dot) << "\n";
     WriteDisturbance(o, "force_disturbance", sc.d);
     WriteDisturbance(o, "torque_disturbance", sc.tau_d);
-    o << "    noise: {q_variance: " << Num(sc.noise.q_variance)
-      << ", q_dot_variance: " << Num(sc.noise.q_dot_variance) << ", seed: " << sc.noise.seed
+    o << "    noise: {" << NoiseLevel(sc.noise.q_variance, "q_std_deg", "q_variance_rad2") << ", "
+      << NoiseLevel(sc.noise.q_dot_variance, "q_dot_std_deg_s", "q_dot_variance_rad2_s2") << ", seed: " << sc.noise.seed
       << "}\n";
     o << "    mass_scale: " << Num(sc.mass_scale) << "\n";
     if (sc.HasRotorOrInertiaScales()) {  // written only when used: older files stay the same

@@ -20,6 +20,14 @@ namespace quadtune::problem::internal {
 /// says 4.34, not 4.3399999999999999, and still loads back bit for bit.
 [[nodiscard]] std::string ShortestRoundTrip(double v);
 
+/// The noise keys: a standard deviation in degrees (or degrees per second) read as the variance
+/// in rad^2 (rad^2/s^2) the simulator uses. One function for the loader and the saver, so that
+/// the saver can tell whether a decimal in degrees loads back to exactly the stored variance.
+[[nodiscard]] inline double VarianceFromStdDeg(double std_deg) {
+  const double r = std_deg * (3.141592653589793 / 180.0);
+  return r * r;
+}
+
 class YamlReader {
  public:
   explicit YamlReader(std::string file) : file_(std::move(file)) {}

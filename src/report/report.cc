@@ -876,7 +876,8 @@ struct Builder {
       };
       sc.rows.push_back(
           {C(x.name), C(x.reference.kind()), C(dist(x.d)), C(dist(x.tau_d)),
-           C(x.noise.enabled() ? "var q " + Fmt(x.noise.q_variance) + ", q' " + Fmt(x.noise.q_dot_variance)
+           C(x.noise.enabled() ? "q " + Fmt(std::sqrt(x.noise.q_variance) * 180.0 / M_PI) + " deg rms, q' " +
+                                     Fmt(std::sqrt(x.noise.q_dot_variance) * 180.0 / M_PI) + " deg/s rms"
                                : "none"),
            C(Fmt(x.mass_scale)), C(bound(x.d.DerivativeBound())), C(bound(x.tau_d.DerivativeBound())),
            C(Fmt(x.reference.Bounds().mu1()))});

@@ -89,7 +89,7 @@ const char* kCircleScenario = R"(  - name: circle
       constant: [0.3, -0.2, 0]
       sinusoids:
         - {axis: x, amplitude: 0.5, omega: 7}
-    noise: {q_variance: 1.0e-6, q_dot_variance: 1.0e-5, seed: 11}
+    noise: {q_variance_rad2: 1.0e-6, q_dot_variance_rad2_s2: 1.0e-5, seed: 11}
 )";
 
 problem::Problem Load(const std::string& text) {

@@ -311,7 +311,7 @@ scenarios:
     initial_state: {p: [0, 0, 1], p_dot: [0, 0, 0], q: [0, 0, 0], q_dot: [0, 0, 0]}
     force_disturbance: {}
     torque_disturbance: {}
-    noise: {q_variance: 1.0e-6, q_dot_variance: 1.0e-5, seed: 3}
+    noise: {q_variance_rad2: 1.0e-6, q_dot_variance_rad2_s2: 1.0e-5, seed: 3}
 )";
 }
 

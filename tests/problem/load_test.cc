@@ -293,7 +293,7 @@ scenarios:
       sinusoids:
         - {axis: x, amplitude: 2, frequency_hz: 1.5, phase: 0.1}
         - {axis: z, torque_amplitude: 0.03, omega: 7, phase_deg: -30}
-    noise: {q_variance: 1e-4, q_dot_variance: 2e-4, seed: 18446744073709551}
+    noise: {q_variance_rad2: 1e-4, q_dot_variance_rad2_s2: 2e-4, seed: 18446744073709551}
     mass_scale: 1.2
   - name: circle
     reference: {type: circle, center: [0, 0, 2], radius: 1.5, omega: 0.7, yaw: -0.5}
@@ -878,6 +878,37 @@ TEST(ProblemSave, ABoxBelowTheStructuralConditionsIsRefusedAtLoadOnceWithItsLine
     EXPECT_NE(m.find("admits 0.3 for entries 0, 1, 2"), std::string::npos) << m;
     EXPECT_EQ(m.find("entry 1"), std::string::npos) << m;  // one error, not one per entry
   }
+}
+
+
+TEST(ProblemSave, NoiseIsAStandardDeviationInDegreesOrAVarianceWithItsUnitAndOldKeysAreRefused) {
+  const std::string base = ReadText("problems/quad_450.yaml");
+  const std::string from = "noise: {q_variance_rad2: 1.2e-5, q_dot_variance_rad2_s2: 7.6e-5, seed: 7}";
+  ASSERT_NE(base.find(from), std::string::npos);
+  auto with = [&](const std::string& noise) {
+    std::string t = base;
+    t.replace(t.find(from), from.size(), noise);
+    return t;
+  };
+  const Problem p = LoadProblemString(with("noise: {q_std_deg: 0.2, q_dot_std_deg_s: 0.5, seed: 7}"), "n.yaml");
+  const double k = std::numbers::pi / 180.0;
+  EXPECT_DOUBLE_EQ(p.scenarios[1].noise.q_variance, (0.2 * k) * (0.2 * k));
+  EXPECT_DOUBLE_EQ(p.scenarios[1].noise.q_dot_variance, (0.5 * k) * (0.5 * k));
+  // Saved in degrees (a short decimal that loads back exactly), and loads back equal.
+  const std::string saved = SaveProblemString(p);
+  EXPECT_NE(saved.find("q_std_deg: 0.2, q_dot_std_deg_s: 0.5"), std::string::npos) << saved;
+  EXPECT_EQ(LoadProblemString(saved, "saved.yaml"), p);
+  // The old spelling: refused, with the new one and this value converted (sqrt(1.2e-5) rad).
+  std::string m = LoadMessage(with("noise: {q_variance: 1.2e-5, q_dot_variance_rad2_s2: 7.6e-5, seed: 7}"), "old.yaml");
+  EXPECT_NE(m.find("noise.q_variance: renamed"), std::string::npos) << m;
+  EXPECT_NE(m.find("q_std_deg: 0.19847"), std::string::npos) << m;
+  EXPECT_NE(m.find("old.yaml:"), std::string::npos) << m;
+  m = LoadMessage(with("noise: {q_std_deg: 0.2, q_variance_rad2: 1e-5, q_dot_std_deg_s: 0.5, seed: 7}"), "both.yaml");
+  EXPECT_NE(m.find("not both"), std::string::npos) << m;
+  m = LoadMessage(with("noise: {q_dot_std_deg_s: 0.5, seed: 7}"), "none.yaml");
+  EXPECT_NE(m.find("expected q_std_deg (the standard deviation in deg) or q_variance_rad2"), std::string::npos) << m;
+  m = LoadMessage(with("noise: {q_std_deg: -0.2, q_dot_std_deg_s: 0.5, seed: 7}"), "neg.yaml");
+  EXPECT_NE(m.find("expected a standard deviation >= 0"), std::string::npos) << m;
 }
 
 }  // namespace

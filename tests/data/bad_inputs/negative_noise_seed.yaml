@@ -48,7 +48,7 @@ scenarios:
       q_dot: [0, 0, 0]
     force_disturbance:
       constant: [2.5, 1.25, 2]
-    noise: {q_variance: 0.001, q_dot_variance: 0.001, seed: -1}
+    noise: {q_variance_rad2: 0.001, q_dot_variance_rad2_s2: 0.001, seed: -1}
     torque_disturbance:
       sinusoids:
         - {axis: x, torque_amplitude: 0.5773502691896258, omega_over_pi: 8}
