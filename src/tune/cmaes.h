@@ -38,9 +38,11 @@ struct CmaesOptions {
   /// tuning boxes are wide (a decade or more per gain, on log scales) and the problem's gains
   /// are usually a sensible start, so a first population spread over a third of the box wastes
   /// the small budgets tuning has. Measured with tests/bench/peer_bench.py, 5 seeds, quad_450 and
-  /// crazyflie_2x at 200, 500 and 1,000 evaluations (reports/bench/peers.md): 0.1 gave the best
-  /// median and worst at every budget on both airframes; 0.3, 0.2 and 0.15 lost some of those
-  /// comparisons to python3-cmaes (which starts at 0.3), 0.5 lost more.
+  /// crazyflie_2x at 200, 500 and 1,000 evaluations (reports/bench/peers.md): with 0.1 the median and
+  /// the worst beat python3-cmaes's at every budget on both airframes; 0.3, 0.2 and 0.15 lost some of those
+  /// comparisons to python3-cmaes (which starts at 0.3; 6, 6 and 3 of 12), 0.5 (quad_450 only)
+  /// was worse than 0.3. The choice was made on those runs: reports/bench/peers.md says how much
+  /// that evidence is worth.
   double sigma0 = 0.1;
   int lambda0 = 0;         ///< First population; 0: 4 + floor(3 ln n) (tutorial, Table 1).
   double tol_x = 1e-6;     ///< Restart once sigma max_i sqrt(C_ii) is below this (in u).
