@@ -145,9 +145,9 @@ Diagnosis Diagnose(const problem::Problem& problem) {
     const Eigen::Vector3d f0 = r0.a + plant.g * e3 - sc.d.Value(0.0);
     const Eigen::Vector3d q_needed = AttitudeFor(f0, r0.psi);
     const double dp = (sc.initial.p - r0.p).norm(), dv = (sc.initial.p_dot - r0.v).norm();
-    sd.quantities.push_back({"reference_start_position", r0.p.norm(), "m",
+    sd.quantities.push_back({"start_position_offset", dp, "m",
                              "p_r(0) = " + Vec(r0.p) + ", initial p = " + Vec(sc.initial.p) + ": " + Num(dp) + " m apart"});
-    sd.quantities.push_back({"reference_start_velocity", r0.v.norm(), "m/s",
+    sd.quantities.push_back({"start_velocity_offset", dv, "m/s",
                              "p_r'(0) = " + Vec(r0.v) + ", initial p' = " + Vec(sc.initial.p_dot) + ": " + Num(dv) +
                                  " m/s apart"});
     sd.quantities.push_back({"reference_start_tilt", TiltOf(q_needed) * kDeg, "deg",
@@ -211,7 +211,11 @@ Diagnosis Diagnose(const problem::Problem& problem) {
                                                       Num(kTiltLimitMarginDeg) + " deg of the tilt limit " +
                                                       Num(tilt_limit_deg) + " deg"});
     }
-    for (int k = 0; k < 3; ++k) {
+    if (!plant_auth.hover_inside) {
+      out.warnings.push_back({key, "'" + sc.name + "': the plant this scenario flies cannot hover inside its rotor "
+                                                   "limits (its scaled rotors or mass): no torque authority is left"});
+    }
+    for (int k = 0; k < 3 && plant_auth.hover_inside; ++k) {
       if (tau_peak[k] > kMaxDisturbanceTorqueShare * accel_auth[k]) {
         out.warnings.push_back({key + ".torque_disturbance",
                                 "'" + sc.name + "': the disturbance torque on axis " + std::string(1, "xyz"[k]) +
@@ -226,19 +230,21 @@ Diagnosis Diagnose(const problem::Problem& problem) {
   return out;
 }
 
-std::vector<std::string> ExplainInfeasible(const problem::Problem& problem, const cost::ObjectiveResult& tuned) {
+std::vector<std::string> ExplainInfeasible(const problem::Problem& problem, const cost::ObjectiveResult& tuned,
+                                           const std::string& certificate_failure) {
   std::vector<std::string> out;
-  if (tuned.feasible) return out;
+  if (tuned.feasible && certificate_failure.empty()) return out;
   for (const cost::ScenarioOutcome& s : tuned.scenarios) {
-    if (s.metrics.sim_seconds < problem.simulation.duration) {
+    if (s.metrics.status != "ok") {
       out.push_back("scenario '" + s.scenario + "': the run stopped at t = " + Num(s.metrics.sim_seconds) + " s of " +
                     Num(problem.simulation.duration) + " (" + s.metrics.status + (s.metrics.message.empty() ? "" : ": " + s.metrics.message) +
-                    "): every goal of it counts as failed");
+                    "): its goals are not evaluated and count as failed");
     }
   }
   for (const cost::GoalValue& g : tuned.goals) {
     if (!g.hard || g.met) continue;
     for (const cost::ScenarioOutcome& s : tuned.scenarios) {
+      if (s.metrics.status != "ok") continue;  // said above: its goals are not evaluated
       const double v = cost::GoalMetricValue(s.metrics, g.metric);
       if (std::isfinite(v) && v <= g.target) continue;
       std::string line = "hard goal " + g.metric + " fails in scenario '" + s.scenario + "': " + Num(v) +
@@ -254,6 +260,11 @@ std::vector<std::string> ExplainInfeasible(const problem::Problem& problem, cons
       }
       out.push_back(line);
     }
+  }
+  if (!certificate_failure.empty()) out.push_back("hard goal certificate: " + certificate_failure);
+  if (out.empty()) {
+    out.push_back("every hard goal holds at the least-violating point, yet no evaluated point was feasible: a "
+                  "closed-loop run failed at the points the search tried; see tune.json's stages");
   }
   const Diagnosis d = Diagnose(problem);
   if (!d.warnings.empty()) {

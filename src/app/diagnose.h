@@ -2,7 +2,8 @@
 // user needs to judge a new set-up (hover margin, thrust-to-weight, torque authority, the
 // reference's start state against the initial state, the thrust and tilt the mission needs
 // against what the rotors give) and the pitfalls visible from them, each with what to change.
-// `quadtune check` prints it; `quadtune init` writes problems that it passes without warnings.
+// `quadtune check` prints it; `quadtune init` prints the warnings of the problem it writes
+// (none for the defaults; a thrust-to-weight near its limits can draw one).
 //
 // Everything here is algebra on the problem and samples of the reference and disturbances; no
 // closed loop is flown, so a clean diagnosis is necessary for a good tune, not sufficient.
@@ -70,9 +71,12 @@ inline constexpr int kMaxDiagnosisSamples = 200001;
 /// line per hard goal not met and per scenario where it fails (its value against the target,
 /// and when, for a saturation goal: the first and last saturated sample), one per run that
 /// stopped early, then what would change it (the diagnosis's warnings, or the levers a user
-/// has). Empty when `tuned.feasible`.
+/// has). `certificate_failure`, when not empty, is why a certificate hard goal fails (it is not
+/// part of `tuned`); it gets its own line. Empty when `tuned.feasible` and no certificate fails;
+/// never empty otherwise (a last line says so when nothing else explains it).
 [[nodiscard]] std::vector<std::string> ExplainInfeasible(const problem::Problem& problem,
-                                                         const cost::ObjectiveResult& tuned);
+                                                         const cost::ObjectiveResult& tuned,
+                                                         const std::string& certificate_failure = "");
 
 /// The diagnosis as YAML comments (every line starts with '#'), so that `quadtune check`'s output
 /// still loads as the resolved problem.

@@ -17,13 +17,19 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr double kDeg = 180.0 / kPi;
 
-/// Eight digits: the start state written matches the reference to about 1e-8 (a start "on
-/// the path" stays on it), and values near round numbers stay short. Exact zeros of rounding
-/// (cos(pi/2) = 6e-17) are written as 0.
+/// Computed numbers with eight digits: the start state written matches the reference to about
+/// 1e-8 (a start "on the path" stays on it), and derived values stay readable.
 std::string Num(double v) {
   char buf[40];
-  std::snprintf(buf, sizeof buf, "%.8g", std::abs(v) < 1e-12 ? 0.0 : v);
+  std::snprintf(buf, sizeof buf, "%.8g", v);
   return buf;
+}
+/// What the user gave, exactly as given.
+std::string Given(double v) { return problem::ShortestNumber(v); }
+/// Rounding residue of the trigonometry (cos(pi/2) = 6e-17) written as 0, in a state vector.
+Eigen::Vector3d Clean(Eigen::Vector3d v) {
+  for (double& x : v) x = std::abs(x) < 1e-12 ? 0.0 : x;
+  return v;
 }
 std::string Vec(const Eigen::Vector3d& v) { return "[" + Num(v[0]) + ", " + Num(v[1]) + ", " + Num(v[2]) + "]"; }
 
@@ -63,10 +69,11 @@ bool ParseInitMission(const std::string& name, InitMission* mission) {
 }
 
 InitResult InitProblem(const InitSpec& spec) {
-  Require(std::isfinite(spec.mass) && spec.mass > 0.0 && spec.mass <= 1000.0, "--mass", "a mass in (0, 1000] kg",
-          spec.mass);
-  Require(std::isfinite(spec.arm_length) && spec.arm_length > 0.0 && spec.arm_length <= 10.0, "--arm-length",
-          "a centre-to-rotor distance in (0, 10] m", spec.arm_length);
+  // The range of multirotors that exist: a 5 g micro to a 1 t cargo drone.
+  Require(std::isfinite(spec.mass) && spec.mass >= 0.005 && spec.mass <= 1000.0, "--mass",
+          "a mass in [0.005, 1000] kg", spec.mass);
+  Require(std::isfinite(spec.arm_length) && spec.arm_length >= 0.01 && spec.arm_length <= 10.0, "--arm-length",
+          "a centre-to-rotor distance in [0.01, 10] m", spec.arm_length);
   Require(std::isfinite(spec.rotor_speed_max) && spec.rotor_speed_max > 0.0, "--rotor-speed-max", "> 0 rad/s",
           spec.rotor_speed_max);
   Require(std::isfinite(spec.gravity) && spec.gravity > 0.0, "--gravity", "> 0 m/s^2", spec.gravity);
@@ -96,6 +103,10 @@ InitResult InitProblem(const InitSpec& spec) {
         "lift_coefficient b = " + Num(b) + " N s^2/rad^2: from thrust-to-weight " + Num(tw) +
         (spec.thrust_to_weight ? "" : " (ASSUMED, a usual design point)") + " at rotor_speed_max " + Num(w_max) +
         " rad/s. Measure the static thrust at full throttle: b = T_max / w_max^2 per rotor");
+  }
+  if (!(tw <= 20.0)) {
+    throw InputError("--lift-coefficient = " + Given(b) + ": thrust-to-weight " + Num(tw) + " at " + Given(w_max) +
+                     " rad/s; expected at most 20 (no multirotor has more)");
   }
   if (!(tw > 1.05)) {
     throw InputError("--lift-coefficient = " + Num(b) + ": " + std::to_string(n) + " rotors give " +
@@ -188,7 +199,7 @@ InitResult InitProblem(const InitSpec& spec) {
   // The start: on the reference (a hand-over in flight at its velocity and attitude), or, for
   // the setpoint, at rest 0.98 m off.
   const scenario::ReferenceSample r0 = ref.Sample(0.0);
-  Eigen::Vector3d p0 = r0.p, v0 = r0.v, q0;
+  Eigen::Vector3d p0 = r0.p, v0 = r0.v, q0, qd0 = Eigen::Vector3d::Zero();
   std::string start_words;
   if (spec.mission == InitMission::kHover) {
     p0 = r0.p + Eigen::Vector3d(-0.6, 0.6, -0.5);
@@ -197,6 +208,14 @@ InitResult InitProblem(const InitSpec& spec) {
     start_words = "      # At rest and level, 0.98 m from the setpoint: a step response.\n";
   } else {
     q0 = AttitudeFor(r0.a + g * Eigen::Vector3d::UnitZ() - d_const, r0.psi);
+    // The attitude the path needs turns with it: its rate by a central difference, so that
+    // the start needs no attitude transient either. With dt = 1e-4 s the difference error, of
+    // order dt^2 times the third derivative, is far below the 8 digits written.
+    constexpr double dt = 1e-4;
+    const scenario::ReferenceSample rp = ref.Sample(dt), rm = ref.Sample(-dt);
+    qd0 = (AttitudeFor(rp.a + g * Eigen::Vector3d::UnitZ() - d_const, rp.psi) -
+           AttitudeFor(rm.a + g * Eigen::Vector3d::UnitZ() - d_const, rm.psi)) /
+          (2 * dt);
     start_words = "      # A hand-over in flight: on the path at its velocity, with the attitude its acceleration\n"
                   "      # and the steady wind need. Starting at rest instead would make the first second a\n"
                   "      # catch-up at " + Num(r0.v.norm()) + " m/s (quadtune check warns about that).\n";
@@ -212,17 +231,17 @@ InitResult InitProblem(const InitSpec& spec) {
   y += "name: " + spec.name + "\n";
   y += "description: \"" + Num(m) + " kg " + layout_name + " airframe: " + mission_words + ", wind and a gust\"\n";
   y += "airframe:\n";
-  y += "  mass: " + Num(m) + "                 # kg\n";
-  y += "  inertia: " + Vec(J) + "   # kg m^2, diag(Jxx, Jyy, Jzz)" + (spec.inertia ? "" : ", ESTIMATED") + "\n";
-  y += "  gravity: " + Num(g) + "              # m/s^2\n";
+  y += "  mass: " + Given(m) + "                 # kg\n";
+  y += "  inertia: " + (spec.inertia ? "[" + Given(J[0]) + ", " + Given(J[1]) + ", " + Given(J[2]) + "]" : Vec(J)) + "   # kg m^2, diag(Jxx, Jyy, Jzz)" + (spec.inertia ? "" : ", ESTIMATED") + "\n";
+  y += "  gravity: " + Given(g) + "              # m/s^2\n";
   y += "  layout: " + layout_name + "\n";
-  y += "  arm_length: " + Num(l) + "           # m, centre to each rotor\n";
-  y += "  lift_coefficient: " + Num(b) + "     # N s^2/rad^2, thrust per rotor b w^2" +
+  y += "  arm_length: " + Given(l) + "           # m, centre to each rotor\n";
+  y += "  lift_coefficient: " + (spec.lift_coefficient ? Given(b) : Num(b)) + "     # N s^2/rad^2, thrust per rotor b w^2" +
        (spec.lift_coefficient ? "" : "; from thrust-to-weight " + Num(tw) + (spec.thrust_to_weight ? "" : ", ASSUMED")) +
        "\n";
-  y += "  drag_coefficient: " + Num(c) + "     # N m s^2/rad^2, yaw torque per rotor c w^2" +
+  y += "  drag_coefficient: " + (spec.drag_coefficient ? Given(c) : Num(c)) + "     # N m s^2/rad^2, yaw torque per rotor c w^2" +
        (spec.drag_coefficient ? "" : ", ASSUMED c/b = " + Num(kDefaultDragRatio) + " m") + "\n";
-  y += "  rotor_speed_max: " + Num(w_max) + "       # rad/s\n";
+  y += "  rotor_speed_max: " + Given(w_max) + "       # rad/s\n";
   y += "controller:\n";
   y += "  type: dob_dsc\n";
   y += "  gains:                   # a start for tuning: the gains of Section 4 of Ha & Park\n";
@@ -237,14 +256,15 @@ InitResult InitProblem(const InitSpec& spec) {
   y += "    eps2: 0.5              # m/s^2, the value of zeta when eps_1 = 0 (keeps F/m defined)\n";
   y += "simulation:\n";
   y += "  duration: " + Num(duration) + "             # s" +
-       (period > 0.0 ? ": about three laps of " + Num(period) + " s" : "") + "\n";
+       (period > 0.0 ? ": " + Num(std::round(10 * duration / period) / 10) + " laps of " + Num(period) + " s" : "") +
+       "\n";
   y += "  loop: continuous\n  integrator: dopri5\n  rtol: 1.0e-5\n  atol: 1.0e-7\n";
   y += "  sample_period: 0.005      # s, metrics grid\n";
   y += "  noise_period: 0.004       # s, measurement noise held over 4 ms (250 Hz)\n";
   y += "  tilt_limit_deg: 85\n  position_error_limit: 50  # m\n";
   y += "metrics:\n";
-  y += "  steady_state_from: " + Num(steady_from) + "     # s, after the first " +
-       (period > 0.0 ? "lap" : "half") + "\n";
+  y += "  steady_state_from: " + Num(steady_from) + "     # s, after " +
+       (period > 0.0 && steady_from >= period ? "the first lap" : "the first half of the run") + "\n";
   y += "  settling_band: 0.05       # rad, on ||q - q_d||\n";
   y += "output:\n  trace_period: 0.05        # s\n";
 
@@ -305,10 +325,10 @@ InitResult InitProblem(const InitSpec& spec) {
     s += "    reference:\n" + reference_yaml;
     s += "    initial_state:\n";
     if (!noisy) s += start_words;
-    s += "      p: " + Vec(p0) + "            # m\n";
-    s += "      p_dot: " + Vec(v0) + "        # m/s\n";
-    s += "      q_deg: " + Vec(q0 * kDeg) + "        # roll, pitch, yaw [deg]\n";
-    s += "      q_dot: [0, 0, 0]          # rad/s\n";
+    s += "      p: " + Vec(Clean(p0)) + "            # m\n";
+    s += "      p_dot: " + Vec(Clean(v0)) + "        # m/s\n";
+    s += "      q_deg: " + Vec(Clean(q0 * kDeg)) + "        # roll, pitch, yaw [deg]\n";
+    s += "      q_dot: " + Vec(Clean(qd0)) + "          # rad/s\n";
     s += "    force_disturbance:          # m/s^2 (force / mass)\n";
     if (!noisy) {
       s += "      # ASSUMED: a steady wind, slow turbulence and a gust rising over 0.3 s.\n";

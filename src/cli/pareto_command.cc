@@ -3,6 +3,7 @@
 // (default RUN_DIR/gains_pareto_K.yaml), all or nothing.
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 
 #include <CLI/CLI.hpp>
 
@@ -16,14 +17,26 @@ namespace {
 
 struct ParetoArgs {
   std::string run_dir, out;
-  long long point = -1;
+  std::optional<long long> point;
   bool force = false;
 };
 
 int RunParetoCommand(const ParetoArgs& a, Context& ctx) {
   const std::vector<app::ParetoPoint> front = app::ReadParetoFront(a.run_dir);
-  const int reported = app::LeastCostPoint(front);
-  if (a.point < 0) {
+  const int cheapest = app::LeastCostPoint(front);
+  // tune's answer (gains.yaml) is the least-cost evaluation, which need not lie on this front:
+  // the cost may include goals the front does not plot, or a mean over scenarios. Marked by
+  // its gains, not assumed.
+  int reported = -1;
+  const std::filesystem::path gains_file = std::filesystem::path(a.run_dir) / "gains.yaml";
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(gains_file, ec)) {
+    const control::ControllerSpec tuned = problem::LoadGainsFile(gains_file.string());
+    for (std::size_t k = 0; k < front.size(); ++k) {
+      if (front[k].gains == tuned) reported = static_cast<int>(k);
+    }
+  }
+  if (!a.point) {
     ctx.out << "Pareto front of " << a.run_dir << "/tune.json: " << front.size()
             << " feasible, non-dominated points (steady RMSE, peak |tau|, peak thrust)\n";
     char buf[256];
@@ -34,18 +47,23 @@ int RunParetoCommand(const ParetoArgs& a, Context& ctx) {
       const app::ParetoPoint& p = front[k];
       std::snprintf(buf, sizeof buf, "  %5zu  %14.6g  %14.6g  %14.6g  %12.6g%s\n", k, p.rmse_steady, p.torque_abs_max,
                     p.thrust_max, p.cost.value_or(std::nan("")),
-                    static_cast<int>(k) == reported ? "  <- least cost (tune's gains.yaml)" : "");
+                    static_cast<int>(k) == reported   ? "  <- tune's gains.yaml"
+                    : static_cast<int>(k) == cheapest ? "  <- least cost on the front"
+                                                      : "");
       ctx.out << buf;
+    }
+    if (reported < 0 && !front.empty()) {
+      ctx.out << "tune's gains.yaml is not on this front (its cost weighs goals the front does not plot)\n";
     }
     if (!front.empty()) ctx.out << "Export one: quadtune pareto " << a.run_dir << " --point K\n";
     return kExitOk;
   }
   if (front.empty()) throw InputError(a.run_dir + "/tune.json: the Pareto front is empty (no feasible point)");
-  if (a.point >= static_cast<long long>(front.size())) {
-    throw InputError("--point " + std::to_string(a.point) + ": the front of " + a.run_dir + " has " +
+  if (*a.point >= static_cast<long long>(front.size())) {
+    throw InputError("--point " + std::to_string(*a.point) + ": the front of " + a.run_dir + " has " +
                      std::to_string(front.size()) + " points (0 .. " + std::to_string(front.size() - 1) + ")");
   }
-  const std::size_t k = static_cast<std::size_t>(a.point);
+  const std::size_t k = static_cast<std::size_t>(*a.point);
   const std::filesystem::path out = a.out.empty()
                                         ? std::filesystem::path(a.run_dir) / ("gains_pareto_" + std::to_string(k) + ".yaml")
                                         : std::filesystem::path(a.out);
@@ -57,7 +75,7 @@ int RunParetoCommand(const ParetoArgs& a, Context& ctx) {
                                  .force = a.force,
                                  .inputs = {(std::filesystem::path(a.run_dir) / "tune.json").string()},
                                  .command = "quadtune pareto"});
-  char head[256];
+  char head[1024];
   const app::ParetoPoint& p = front[k];
   std::snprintf(head, sizeof head, "# Pareto point %zu of %s/tune.json: steady RMSE %.6g m, peak |tau| %.6g N m, peak thrust %.6g N\n",
                 k, a.run_dir.c_str(), p.rmse_steady, p.torque_abs_max, p.thrust_max);
@@ -82,8 +100,8 @@ void AddParetoCommand(CLI::App& app, Context& ctx) {
   AddForceFlag(cmd, &a->force);
   cmd->callback([&ctx, a] {
     ctx.action = [&ctx, a] {
-      if (a->point < -1) throw InputError("--point " + std::to_string(a->point) + ": expected an index >= 0");
-      if (a->point < 0 && !a->out.empty()) throw InputError("--out: needs --point K (the point to export)");
+      if (a->point && *a->point < 0) throw InputError("--point " + std::to_string(*a->point) + ": expected an index >= 0");
+      if (!a->point && !a->out.empty()) throw InputError("--out: needs --point K (the point to export)");
       return RunParetoCommand(*a, ctx);
     };
   });

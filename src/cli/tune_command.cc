@@ -154,6 +154,22 @@ int RunTune(TuneArgs a, Context& ctx) {
     }
   }
   const bool quadratic_goal = goal != nullptr && goal->theorem == certify::Theorem::kQuadratic;
+  // Why no point is feasible (empty when one is): the hard goals, and the certificate goal.
+  std::string certificate_failure;
+  if (!summary.feasible && goal != nullptr) {
+    if (quadratic_goal && quadratic && quadratic->verdict != "certified") {
+      certificate_failure = "the quadratic certificate does not prove the tuned gains: " + quadratic->explanation;
+    } else if (quadratic_goal && !quadratic) {
+      certificate_failure = "the quadratic certificate of the tuned gains could not be computed";
+    } else if (!quadratic_goal && cert && cert->verdict != "certified") {
+      certificate_failure = "Theorem 1 (" + std::string(certify::ToString(cert->mode)) +
+                            ") does not certify the tuned gains: " + cert->explanation;
+    } else if (!quadratic_goal && !cert) {
+      certificate_failure = "Theorem 1 could not be checked for the tuned gains";
+    }
+  }
+  const std::vector<std::string> infeasibility =
+      summary.feasible ? std::vector<std::string>() : app::ExplainInfeasible(p, tuned_full, certificate_failure);
 
   ordered_json j;
   j["problem"] = p.name;
@@ -170,7 +186,7 @@ int RunTune(TuneArgs a, Context& ctx) {
   j["best_cost"] = Num(summary.best_cost);
   j["initial_cost"] = Num(initial_eval.cost);
   j["feasible"] = summary.feasible;
-  j["infeasibility"] = app::ExplainInfeasible(p, tuned_full);  // empty when feasible
+  j["infeasibility"] = infeasibility;  // empty when feasible
   // certified: the verdict of the goal's certificate (certificate_quadratic.json for a quadratic
   // goal, else certificate.json); null for a law neither theorem covers.
   j["certified"] = quadratic_goal ? (quadratic ? ordered_json(quadratic->verdict == "certified") : ordered_json())
@@ -334,7 +350,7 @@ int RunTune(TuneArgs a, Context& ctx) {
   }
   if (!summary.feasible) {
     ctx.out << "  Why no point is feasible (the least-violating gains, written to " << a.out_dir << "):\n";
-    for (const std::string& line : app::ExplainInfeasible(p, tuned_full)) ctx.out << "    " << line << "\n";
+    for (const std::string& line : infeasibility) ctx.out << "    " << line << "\n";
   }
   if (cert) {
     ctx.out << "  certificate (" << certify::ToString(cert->mode) << "): " << cert->verdict

@@ -88,6 +88,10 @@ struct Problem {
   }
 };
 
+/// The shortest decimal text that reads back as exactly `v` (what the problem writer uses): for
+/// tools that write problem files (quadtune init).
+[[nodiscard]] std::string ShortestNumber(double v);
+
 /// Loads and validates; throws InputError with every error found.
 [[nodiscard]] Problem LoadProblemFile(const std::string& path);
 /// Same, from text; `file_name` is used in messages.

@@ -183,6 +183,8 @@ void WriteCertify(std::ostream& o, const certify::CertifyOptions& c) {
 
 }  // namespace
 
+std::string ShortestNumber(double v) { return internal::ShortestRoundTrip(v); }
+
 std::string SaveProblemString(const Problem& p) {
   std::ostringstream o;
   const auto& a = p.airframe;

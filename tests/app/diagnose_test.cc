@@ -159,6 +159,11 @@ TEST(Diagnose, AnInfeasibleTuneIsExplainedByGoalScenarioAndTime) {
   EXPECT_EQ(all.find("rmse_steady"), std::string::npos) << all;  // soft goals do not make it infeasible
   r.feasible = true;
   EXPECT_TRUE(ExplainInfeasible(p, r).empty());
+  // A certificate goal that fails while every goal holds: said, never an empty explanation.
+  r.scenarios = {good};
+  const std::vector<std::string> cert = ExplainInfeasible(p, r, "Theorem 1 (strict) does not certify the tuned gains");
+  ASSERT_FALSE(cert.empty());
+  EXPECT_EQ(cert[0], "hard goal certificate: Theorem 1 (strict) does not certify the tuned gains");
 }
 
 }  // namespace

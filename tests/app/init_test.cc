@@ -118,6 +118,9 @@ TEST(Init, AHandOverStartsOnThePathWithTheAttitudeItsThrustNeeds) {
     // Angles are written in degrees with 8 digits: about 1e-7 rad.
     EXPECT_LT(r3.cross(f.normalized()).norm(), 1e-6) << mission;
     EXPECT_GT(r3.dot(f), 0.0);
+    // The attitude the path needs turns with it, and the start turns with it (yaw held).
+    EXPECT_GT(sc.initial.q_dot.head<2>().norm(), 0.01) << mission;
+    EXPECT_EQ(sc.initial.q_dot[2], 0.0);
   }
   // The hover mission starts at rest, level, 0.98 m from its setpoint.
   InitSpec s = Spec();
@@ -125,6 +128,25 @@ TEST(Init, AHandOverStartsOnThePathWithTheAttitudeItsThrustNeeds) {
   const problem::Problem p = problem::LoadProblemString(InitProblem(s).yaml, "init.yaml");
   EXPECT_EQ(p.scenarios[0].initial.p_dot, Eigen::Vector3d::Zero());
   EXPECT_NEAR((p.scenarios[0].initial.p - p.scenarios[0].reference.Sample(0).p).norm(), 0.985, 0.001);
+}
+
+TEST(Init, TheExtremesOfTheAcceptedRangeLoad) {
+  // 5 g and 1 t, thrust-to-weight near both ends, a huge and a tiny radius: each file loads and
+  // what the user gave is written exactly.
+  for (const auto& [mass, arm] : {std::pair{0.005, 0.01}, std::pair{1000.0, 10.0}}) {
+    for (double tw : {1.1, 20.0}) {
+      for (double radius : {0.2, 1000.0}) {
+        InitSpec s = Spec(mass, arm);
+        s.thrust_to_weight = tw;
+        s.radius = radius;
+        s.drag_coefficient = 1.234567890123e-9;
+        const problem::Problem p = problem::LoadProblemString(InitProblem(s).yaml, "init.yaml");
+        EXPECT_DOUBLE_EQ(p.airframe.m, mass);
+        EXPECT_EQ(p.airframe.c, 1.234567890123e-9);  // exactly as given
+        EXPECT_GT(p.airframe.J.minCoeff(), 0.0);
+      }
+    }
+  }
 }
 
 TEST(Init, TheInertiaEstimateIsWithinItsStatedThirtyPercentOnTheIris) {
@@ -137,6 +159,11 @@ TEST(Init, TheInertiaEstimateIsWithinItsStatedThirtyPercentOnTheIris) {
 TEST(Init, BadRequestsNameTheirOption) {
   InitSpec s = Spec(-1.0);
   EXPECT_NE(ErrorOf(s).find("--mass"), std::string::npos);
+  s = Spec(1e-6, 0.001);  // below any multirotor: refused, not written with a zero inertia
+  EXPECT_NE(ErrorOf(s).find("--mass"), std::string::npos);
+  s = Spec();
+  s.lift_coefficient = 1e-3;  // thrust-to-weight 185
+  EXPECT_NE(ErrorOf(s).find("expected at most 20"), std::string::npos) << ErrorOf(s);
   s = Spec(2.2, 0.0);
   EXPECT_NE(ErrorOf(s).find("--arm-length"), std::string::npos);
   s = Spec();

@@ -200,7 +200,9 @@ TEST(TuneCliDocumented, TheReadmesDefaultSearchResultForQuad450IsWhatTuneGives) 
   ASSERT_TRUE(r.exited) << r.Describe();
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json t = json::parse(Read(work / "t" / "tune.json"));
-  // The README writes three decimals: half a unit of the third.
+  // The README writes three decimals: half a unit of the third. The run is bit-reproducible for
+  // one build (seeded, any thread count), so this is a change detector for this toolchain:
+  // another compiler or libm may move the search's path, and then the README is re-measured.
   EXPECT_NEAR(t["best_cost"].get<double>(), documented, 0.0005);
 }
 

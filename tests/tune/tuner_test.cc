@@ -112,7 +112,7 @@ TEST(TunerTest, ACeresStageThatSpendsItsBudgetSaysSoNotFailure) {
   };
   const TuneSummary s = Tune(f, Box(2, -2, 2), Eigen::Vector2d(-1.5, 1.5), Stages({{"ceres", 3}}), nullptr,
                              nullptr, nullptr);
-  EXPECT_EQ(s.stages[0].termination.find("FAILURE"), std::string::npos) << s.stages[0].termination;
+  EXPECT_EQ(s.stages[0].termination, "MAXEVAL_REACHED");
   EXPECT_LE(s.evaluations, 4);  // the initial point and the stage's 3
 }
 
