@@ -1,5 +1,7 @@
 #include "app/guarantee.h"
 
+#include "app/work.h"
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -70,6 +72,9 @@ GuaranteeResult RunGuarantee(const GuaranteeInput& in) {
                      "; at most " + std::to_string(kMaxGuaranteeMembers) +
                      " are run: choose a larger epsilon or beta");
   }
+  RefuseAbsurdWork(EstimateWork(in.problem, static_cast<double>(r.n),
+                                std::to_string(r.n) + " members"),
+                   "quadtune guarantee");
   r.threads = tune::ResolveThreads(in.threads);
   const auto t0 = std::chrono::steady_clock::now();
   r.members.resize(static_cast<std::size_t>(r.n));

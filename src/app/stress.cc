@@ -17,7 +17,9 @@ using nlohmann::ordered_json;
 
 using internal::Num;
 
-tune::TunerOptions OptionsOf(const StressInput& in) {
+}  // namespace
+
+tune::TunerOptions StressOptionsOf(const StressInput& in) {
   const auto& s = in.problem.uncertainty.stress;
   tune::TunerOptions o;
   o.stages = s.stages;
@@ -27,6 +29,8 @@ tune::TunerOptions OptionsOf(const StressInput& in) {
   if (in.budget) ScaleStagesToBudget(*in.budget, "--budget", &o);
   return o;
 }
+
+namespace {
 
 ordered_json MemberJson(const std::vector<assure::UncertainParameter>& params,
                         const Eigen::VectorXd& x) {
@@ -60,7 +64,7 @@ ordered_json OutcomeJson(const std::vector<assure::RequirementSpec>& reqs,
 }  // namespace
 
 std::string StressFingerprint(const StressInput& in) {
-  const tune::TunerOptions o = OptionsOf(in);
+  const tune::TunerOptions o = StressOptionsOf(in);
   std::ostringstream fp;
   fp << "stress\n" << problem::SaveProblemString(in.problem) << "seed " << o.seed << " starts "
      << o.starts;
@@ -75,7 +79,7 @@ StressResult RunStress(const StressInput& in, tune::EvaluationLog* journal,
   r.problem_name = p.name;
   r.requirements = RequirementsOf(p);
   r.parameters = p.uncertainty.parameters;
-  r.options = OptionsOf(in);
+  r.options = StressOptionsOf(in);
   ThrowIfAny(r.options.Validate("uncertainty.stress."));
   const tune::SearchSpace space(p.uncertainty.SearchParameters());
   const auto t0 = std::chrono::steady_clock::now();

@@ -43,6 +43,9 @@ struct StressResult {
                                      const std::atomic<bool>* stop,
                                      const tune::ProgressFn& progress);
 
+/// The tuner options the search runs with: the problem's stress stages, --budget applied.
+[[nodiscard]] tune::TunerOptions StressOptionsOf(const StressInput& in);
+
 /// The journal fingerprint of a stress request: problem, seed and stages.
 [[nodiscard]] std::string StressFingerprint(const StressInput& in);
 

@@ -328,10 +328,48 @@ using json_support::Vector;
 
 }  // namespace
 
+namespace {
+/// Every key path CertificateJson can write: the union over certificates that exercise each
+/// optional part (every evidence kind, an enclosure, unbounded suprema, one element in each
+/// list). Generated from the writer, so a key it adds is known here without a second list.
+const std::set<std::string>& TheoremKeyPaths() {
+  static const std::set<std::string> paths = [] {
+    std::set<std::string> out;
+    for (const Evidence e : {Evidence::kTrajectory, Evidence::kSetSampled, Evidence::kInterval}) {
+      for (const bool unbounded : {false, true}) {
+        Certificate c;
+        c.evidence = e;
+        c.suprema_unbounded = unbounded;
+        c.has_enclosure = e == Evidence::kInterval;
+        for (Supremum* s : {&c.suprema.beta_1, &c.suprema.beta_2, &c.suprema.psi_max,
+                            &c.suprema.y_max}) {
+          s->evidence = std::string(ToString(e));
+        }
+        c.theorem.conditions.push_back({});
+        c.trials.push_back({});
+        c.runs.push_back({});
+        c.region.scenarios.push_back({});
+        c.violations.push_back("");
+        c.notes.push_back("");
+        json_support::KeyPaths(json::parse(CertificateJson(c)), "", &out);
+      }
+    }
+    return out;
+  }();
+  return paths;
+}
+}  // namespace
+
 CheckResult CheckCertificateJson(const std::string& text) {
   const json j = json_support::ParseCertificate(text);
   if (j.contains("theorem") && j.at("theorem") == "quadratic") {
     return CheckQuadraticCertificateJson(text);
+  }
+  CheckResult res;
+  // Keys quadtune does not write: a hand edit or another tool's certificate, whose meaning
+  // this checker cannot vouch for.
+  for (const std::string& k : json_support::UnknownKeys(j, TheoremKeyPaths())) {
+    res.mismatches.push_back(k + ": unknown key (not one that quadtune verify writes)");
   }
   const double nan = std::nan("");
   const json& mode_j = Get(j, "", "mode");
@@ -380,7 +418,6 @@ CheckResult CheckCertificateJson(const std::string& text) {
   Get(j, "", "version");
 
   const TheoremResult t = EvaluateTheorem(mode, gains, c, V_T0);
-  CheckResult res;
   auto mismatch = [&](const std::string& key, const std::string& rec, const std::string& com) {
     res.mismatches.push_back(key + ": recorded " + rec + ", recomputed " + com);
   };
@@ -519,6 +556,34 @@ CheckResult CheckCertificateJson(const std::string& text) {
       mismatch(p + ".V_T_bound", Show(r_bound), Show(std::max(r_v0, c.mu_2)));
     }
     const json& status = Get(runs[i], p + ".", "status");
+    // Every run is of a scenario of the region (the claim and its evidence speak of one set).
+    const json& scenario = Get(runs[i], p + ".", "scenario");
+    if (!scenario.is_string()) Malformed(p + ".scenario", "expected a string");
+    const ScenarioSpan* span = nullptr;
+    for (const ScenarioSpan& sp : region.scenarios) {
+      if (sp.name == scenario.get<std::string>()) span = &sp;
+    }
+    if (span == nullptr) {
+      mismatch(p + ".scenario", scenario.dump(), "a scenario of region.scenarios");
+    }
+    // Steady error (strict mode): from (34), V_T(t) <= Vb = max(V_T(0), mu_0') for all t, and
+    // d||e_p||/dt <= -gamma ||e_p|| + sqrt(2 Vb) (gamma = min Gamma_p) keeps ||e_p(t)|| below
+    // max(||e_p(0)||, sqrt(2 Vb) / gamma) at every time: the time-free form of the envelope
+    // verify checks sample by sample, so a certified run above it contradicts the verdict.
+    // (Paper mode bounds ||e_p|| by mu_0 itself, which is not a consequence of (34).)
+    const double r_steady =
+        Number(Get(runs[i], p + ".", "steady_error_max"), p + ".steady_error_max", nan);
+    if (verdict == "certified" && mode == Mode::kStrict && span != nullptr && t.c0 > 0.0) {
+      const double mu0_env = t.c1 / (2.0 * t.c0);
+      const double gamma = gains.Gamma_p.minCoeff();
+      const double envelope = std::max(span->e_p0_abs.norm(),
+                                       std::sqrt(2.0 * std::max(r_v0, mu0_env)) / gamma);
+      if (!(r_steady <= envelope * (1.0 + kRefutationRelTol))) {
+        mismatch(p + ".steady_error_max", Show(r_steady) + " m under a certified verdict",
+                 "at most " + Show(envelope) +
+                     " m (max(||e_p(0)||, sqrt(2 max(V_T0, mu_0)) / min Gamma_p))");
+      }
+    }
     if (verdict == "certified" &&
         (!(r_max <= r_bound * (1.0 + kRefutationRelTol)) ||
          !status.is_string() || status.get<std::string>() != "ok")) {

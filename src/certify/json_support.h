@@ -70,6 +70,46 @@ Eigen::Matrix<double, N, 1> Vector(const json& j, const std::string& key) {
   return v;
 }
 
+/// Adds the key paths of `j` under `path` to `out`: "a.b" for a member b of object a, "a[]"
+/// for the elements of list a (every element shares one path). The set of paths a writer
+/// produces is the schema its checker accepts, so the two cannot drift apart.
+inline void KeyPaths(const json& j, const std::string& path, std::set<std::string>* out) {
+  if (j.is_object()) {
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      const std::string p = path.empty() ? it.key() : path + "." + it.key();
+      out->insert(p);
+      KeyPaths(it.value(), p, out);
+    }
+  } else if (j.is_array()) {
+    for (const json& e : j) KeyPaths(e, path + "[]", out);
+  }
+}
+
+/// The keys of `j` whose paths are not in `known`, outermost only (what lies under an unknown
+/// key is not listed again), each once, in document order.
+inline std::vector<std::string> UnknownKeys(const json& j, const std::set<std::string>& known,
+                                            const std::string& path = "") {
+  std::vector<std::string> out;
+  if (j.is_object()) {
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      const std::string p = path.empty() ? it.key() : path + "." + it.key();
+      if (known.count(p) == 0) {
+        out.push_back(p);
+        continue;
+      }
+      for (std::string& u : UnknownKeys(it.value(), known, p)) out.push_back(std::move(u));
+    }
+  } else if (j.is_array()) {
+    std::set<std::string> seen;
+    for (const json& e : j) {
+      for (std::string& u : UnknownKeys(e, known, path + "[]")) {
+        if (seen.insert(u).second) out.push_back(std::move(u));
+      }
+    }
+  }
+  return out;
+}
+
 inline bool Same(double recorded, double recomputed) {
   const bool rf = std::isfinite(recorded), cf = std::isfinite(recomputed);
   if (std::isnan(recorded) && !cf) return true;  // null <-> non-finite

@@ -2,6 +2,7 @@
 // shells, starts, refutation by simulation), its certificate_quadratic.json and its check.
 #include <algorithm>
 #include <cmath>
+#include <set>
 #include <cstdio>
 #include <limits>
 #include <string>
@@ -549,6 +550,31 @@ std::string QuadraticSummary(const QuadraticCertificate& c) {
   return s;
 }
 
+namespace {
+/// Every key path QuadraticCertificateJson can write (one element in each list, the tail
+/// numbers both present and null), generated from the writer.
+const std::set<std::string>& QuadraticKeyPaths() {
+  static const std::set<std::string> paths = [] {
+    std::set<std::string> out;
+    for (const double tail : {-1.0, 1.0}) {
+      QuadraticCertificate c;
+      c.shells.push_back({});
+      c.starts.emplace_back("", 0.0);
+      c.start_states.push_back(ZVec::Zero());
+      QuadraticRun run;
+      run.tail_max_V = run.tail_max_e_p = tail;
+      c.runs.push_back(run);
+      c.uncovered.push_back("");
+      c.violations.push_back("");
+      c.notes.push_back("");
+      json_support::KeyPaths(json::parse(QuadraticCertificateJson(c)), "", &out);
+    }
+    return out;
+  }();
+  return paths;
+}
+}  // namespace
+
 CheckResult CheckQuadraticCertificateJson(const std::string& text) {
   const json j = json_support::ParseCertificate(text);
   const json& theorem = Get(j, "", "theorem");
@@ -558,6 +584,10 @@ CheckResult CheckQuadraticCertificateJson(const std::string& text) {
   const json& verdict_j = Get(j, "", "verdict");
   if (!verdict_j.is_string()) Malformed("verdict", "expected a string");
   (void)json_support::GainsFrom(Get(j, "", "gains"));
+  CheckResult r;
+  for (const std::string& k : json_support::UnknownKeys(j, QuadraticKeyPaths())) {
+    r.mismatches.push_back(k + ": unknown key (not one that quadtune verify writes)");
+  }
   const double nan = std::nan("");
   const json& l = Get(j, "", "lyapunov");
   auto matrix = [&](const char* key) {
@@ -585,7 +615,6 @@ CheckResult CheckQuadraticCertificateJson(const std::string& text) {
   q.M = matrix("M");
   const double rho_rec = Number(Get(l, "lyapunov.", "rho"), "lyapunov.rho", kInf);
   const double lambda_rec = Number(Get(l, "lyapunov.", "lambda"), "lyapunov.lambda", nan);
-  CheckResult r;
   auto mismatch = [&](const std::string& key, double recorded, double recomputed) {
     r.mismatches.push_back(key + ": recorded " + Show(recorded) + ", recomputed " + Show(recomputed));
   };

@@ -42,7 +42,8 @@ int RunGuaranteeCommand(GuaranteeArgs a, Context& ctx) {
   }
   in.seed = ParseSeed(a.seed);
   report::OutputDir dir(a.out_dir, {.owns = {"guarantee.json", "worst.yaml", "metrics.json",
-                                             "nominal.yaml"},
+                                             "nominal.yaml", "trace.csv", "trace_*.csv",
+                                             "violation_member_*.yaml"},
                                     .force = a.force,
                                     .inputs = {a.problem_file, a.gains_file},
                                     .command = "quadtune guarantee"});

@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "app/work.h"
 #include "cli/commands.h"
 #include "control/controller_spec.h"
 #include "cost/run.h"
@@ -55,6 +56,7 @@ int RunSimulate(SimulateArgs a, Context& ctx) {
     throw InputError("--scenario: no scenario named '" + a.scenario + "' in " + a.problem_file +
                      "; valid choices are: " + names);
   }
+  app::RefuseAbsurdWork(app::EstimateWork(p, 1.0, "1 run"), "quadtune simulate");
   const std::unique_ptr<control::Controller> controller =
       control::MakeController(p.controller, p.airframe);
   const std::int64_t decimation =

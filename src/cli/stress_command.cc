@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include "app/stress.h"
+#include "app/work.h"
 #include "cli/commands.h"
 #include "cli/progress.h"
 #include "report/output_dir.h"
@@ -32,9 +33,14 @@ int RunStressCommand(StressArgs a, Context& ctx) {
   if (a.budget != 0) in.budget = a.budget;
   in.seed = ParseSeed(a.seed);
   const std::string fingerprint = app::StressFingerprint(in);  // validates --budget
+  const auto members = static_cast<long long>(app::TunerEvaluations(app::StressOptionsOf(in)));
+  app::RefuseAbsurdWork(app::EstimateWork(in.problem, static_cast<double>(members),
+                                          std::to_string(members) + " members"),
+                        "quadtune stress");
 
   report::OutputDir dir(a.out_dir, {.owns = {"stress.json", "journal.jsonl", "worst.yaml",
-                                             "metrics.json", "nominal.yaml"},
+                                             "metrics.json", "nominal.yaml", "trace.csv",
+                                             "trace_*.csv"},
                                     .resume = a.resume,
                                     .force = a.force,
                                     .inputs = {a.problem_file, a.gains_file},

@@ -18,6 +18,7 @@
 #include "app/diagnose.h"
 #include "app/tune_analysis.h"
 #include "app/tuning_setup.h"
+#include "app/work.h"
 #include "cli/commands.h"
 #include "cli/progress.h"
 #include "report/metrics_json.h"
@@ -65,6 +66,15 @@ int RunTune(TuneArgs a, Context& ctx) {
   options.threads = CheckedThreads(a.threads);
   if (const auto seed = ParseSeed(a.seed)) options.seed = *seed;
   if (a.budget != 0) app::ScaleStagesToBudget(a.budget, "--budget", &options);
+  // Robust tuning runs every member of its set at each evaluation (the first round's set:
+  // the drawn members and the nominal problem; later rounds only add to it).
+  const long long members = p.tuning.robust ? 1LL + p.tuning.robust->members : 1LL;
+  const auto evaluations = static_cast<long long>(app::TunerEvaluations(options));
+  app::RefuseAbsurdWork(
+      app::EstimateWork(p, static_cast<double>(evaluations) * static_cast<double>(members),
+                        std::to_string(evaluations) + " evaluations" +
+                            (members > 1 ? " x " + std::to_string(members) + " members" : "")),
+      "quadtune tune");
   const std::unique_ptr<app::TuningSetup> setup = app::TuningSetup::Make(p, a.gains_file);
   const tune::SearchSpace& space = setup->space();
   const Eigen::VectorXd& x0 = setup->x0();

@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
 #include <system_error>
 
 #include "common/errors.h"
@@ -21,13 +22,32 @@ namespace quadtune::report {
 namespace fs = std::filesystem;
 
 namespace {
+/// The permissions of a new file: 0666 less the process's umask, as open(2) would give (mkstemp
+/// makes 0600, which is for secrets; run files are read by others unless the umask says not).
+/// Read from /proc/self/status, which leaves the umask alone; umask(2) can only be read by
+/// setting it, which would race with files created by other threads.
+mode_t NewFileMode() {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line)) {
+    if (line.rfind("Umask:", 0) == 0) {
+      try {
+        return static_cast<mode_t>(0666 & ~std::stoul(line.substr(6), nullptr, 8));
+      } catch (const std::exception&) {
+        break;
+      }
+    }
+  }
+  return 0644;  // no /proc: the usual umask 022
+}
+
 /// Writes `content` to a new file next to `final_path` (created exclusively by mkstemp, so a
 /// planted file or link is never followed), flushed and synced; returns its name.
 std::string WriteTemp(const std::string& final_path, const std::string& content) {
   std::string tmpl = final_path + ".tmp.XXXXXX";
   const int fd = ::mkstemp(tmpl.data());
   if (fd < 0) throw InputError(final_path + ": cannot write the file: " + std::strerror(errno));
-  ::fchmod(fd, 0644);  // mkstemp's 0600 is for secrets; run files are read by others
+  ::fchmod(fd, NewFileMode());
   std::size_t done = 0;
   bool ok = true;
   while (ok && done < content.size()) {
@@ -51,6 +71,43 @@ bool SameFile(const fs::path& a, const fs::path& b) {
 }
 }  // namespace
 
+bool OwnedNameMatches(const std::string& pattern, const std::string& name) {
+  const std::size_t star = pattern.find('*');
+  if (star == std::string::npos) return pattern == name;
+  const std::string prefix = pattern.substr(0, star), suffix = pattern.substr(star + 1);
+  return name.size() > prefix.size() + suffix.size() && name.rfind(prefix, 0) == 0 &&
+         name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+std::vector<std::string> OutputDir::Present() const {
+  std::vector<std::string> present;
+  std::error_code ec;
+  for (const std::string& pattern : policy_.owns) {
+    if (pattern.find('*') == std::string::npos) {
+      if (fs::exists(fs::symlink_status(File(pattern), ec))) present.push_back(pattern);
+      continue;
+    }
+    std::vector<std::string> found;
+    for (fs::directory_iterator it(path_, ec), end; !ec && it != end; it.increment(ec)) {
+      const std::string name = it->path().filename().string();
+      if (OwnedNameMatches(pattern, name) && name.find(".tmp.") == std::string::npos) {
+        found.push_back(name);
+      }
+    }
+    std::sort(found.begin(), found.end());
+    present.insert(present.end(), found.begin(), found.end());
+  }
+  return present;
+}
+
+bool OutputDir::Owns(const std::string& name) const {
+  if (name == "problem.yaml") return true;
+  for (const std::string& pattern : policy_.owns) {
+    if (OwnedNameMatches(pattern, name)) return true;
+  }
+  return false;
+}
+
 OutputDir::OutputDir(std::string path, OutputPolicy policy)
     : path_(std::move(path)), policy_(std::move(policy)) {
   std::error_code ec;
@@ -67,10 +124,19 @@ OutputDir::OutputDir(std::string path, OutputPolicy policy)
     // holding a lock nobody else sees): else try again.
     const std::string lock = File(kLockFileName);
     for (int attempt = 0; lock_fd_ < 0; ++attempt) {
-      const int fd = ::open(lock.c_str(), O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
+      const int fd =
+          ::open(lock.c_str(), O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC | O_NONBLOCK, 0666);
       if (fd < 0) {
         throw InputError(lock + ": cannot create the lock file of the output directory: " +
                          std::strerror(errno));
+      }
+      // The lock file is truncated and written below: a hard link planted at its name (which
+      // O_NOFOLLOW does not see) would have that done to another file.
+      struct stat own {};
+      if (::fstat(fd, &own) != 0 || !S_ISREG(own.st_mode) || own.st_nlink != 1) {
+        ::close(fd);
+        throw InputError(lock + ": is not a regular file with a single name (a hard link?); "
+                                "remove it, or choose another --out");
       }
       if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
         const int err = errno;
@@ -113,10 +179,7 @@ OutputDir::OutputDir(std::string path, OutputPolicy policy)
     }
     // An earlier run's files: not replaced without --force (or continued with --resume).
     if (!created_ && !policy_.resume && !policy_.force) {
-      std::vector<std::string> present;
-      for (const std::string& name : policy_.owns) {
-        if (fs::exists(fs::symlink_status(File(name), ec))) present.push_back(name);
-      }
+      const std::vector<std::string> present = Present();
       if (!present.empty()) {
         std::string list;
         for (const auto& n : present) list += (list.empty() ? "" : ", ") + n;
@@ -152,6 +215,12 @@ OutputDir::~OutputDir() {
 std::string OutputDir::File(const std::string& name) const { return (fs::path(path_) / name).string(); }
 
 void OutputDir::Stage(const std::string& name, const std::string& content) {
+  // A file the policy does not name would escape the earlier-run check and --force's clean-up:
+  // a programming error of the command, caught by every test that runs it.
+  if (!Owns(name)) {
+    throw std::logic_error(path_ + ": " + name + " is not in the owned files of " +
+                           (policy_.command.empty() ? "this command" : policy_.command));
+  }
   const std::string final_path = File(name);
   for (const std::string& in : policy_.inputs) {
     if (SameFile(in, final_path)) {
@@ -234,6 +303,21 @@ void OutputDir::Commit() {
   }
   remove_backups();
   committed_ = true;
+  // Files of an owned pattern (trace_*.csv, ...) that this run did not write are an earlier
+  // run's (kept only under --force or --resume): removed, so the directory holds one run. A
+  // file that cannot be removed is left; the report reads only the files the run lists.
+  std::vector<std::string> written;
+  for (const Entry& e : entries) written.push_back(fs::path(e.final_path).filename().string());
+  for (const std::string& name : Present()) {
+    const bool pattern_file = std::any_of(
+        policy_.owns.begin(), policy_.owns.end(), [&](const std::string& p) {
+          return p.find('*') != std::string::npos && OwnedNameMatches(p, name);
+        });
+    if (pattern_file && std::find(written.begin(), written.end(), name) == written.end()) {
+      std::error_code ec;
+      fs::remove(File(name), ec);
+    }
+  }
   // The run's files are in place: the directory is free for the next command (the report
   // written after a run takes the lock again).
   Release();

@@ -20,7 +20,10 @@ namespace quadtune::report {
 struct OutputPolicy {
   /// Files whose presence means an earlier run of this command: refused unless `resume` or
   /// `force` (every file the command writes except problem.yaml, which every command writes and
-  /// a later command may rewrite beside an earlier one, e.g. verify into a simulate run).
+  /// a later command may rewrite beside an earlier one, e.g. verify into a simulate run). An
+  /// entry may hold one `*` for names that depend on the result ("trace_*.csv"); at Commit,
+  /// files of such a pattern that this run did not write are removed. Stage refuses a name
+  /// that no entry covers.
   std::vector<std::string> owns;
   bool resume = false;  ///< --resume: the run continues in place.
   bool force = false;   ///< --force: replace the earlier run's files.
@@ -52,6 +55,9 @@ class OutputDir {
 
  private:
   void Release() noexcept;
+  /// The owned files present in the directory (patterns expanded, sorted within each).
+  [[nodiscard]] std::vector<std::string> Present() const;
+  [[nodiscard]] bool Owns(const std::string& name) const;
 
   std::string path_;
   OutputPolicy policy_;
@@ -60,6 +66,9 @@ class OutputDir {
   bool committed_ = false;
   std::vector<std::pair<std::string, std::string>> staged_;  // (temp path, final path)
 };
+
+/// Whether `name` is `pattern` (with at most one `*`, standing for one or more characters).
+[[nodiscard]] bool OwnedNameMatches(const std::string& pattern, const std::string& name);
 
 /// The lock file of an output directory.
 inline constexpr const char* kLockFileName = ".quadtune.lock";

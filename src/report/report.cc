@@ -2503,16 +2503,20 @@ ReportResult WriteRunReport(const std::string& run_dir, const ReportContext& ctx
   const fs::path fig_dir = fs::path(run_dir) / "figures";
   std::optional<OutputDir> figures;
   if (!r.figures.empty()) {
-    figures.emplace(fig_dir.string());
+    figures.emplace(fig_dir.string(), OutputPolicy{.owns = {"*.svg"}, .force = true,
+                                                   .command = "quadtune report"});
     for (const auto& [name, svg] : r.figures) figures->Stage(name, svg + "\n");
   }
-  OutputDir top(run_dir);
+  // A report replaces the run's earlier report: it is derived from the run's files.
+  OutputDir top(run_dir, {.owns = {"report.html", "report.md", "report.json"}, .force = true,
+                          .command = "quadtune report"});
   top.Stage("report.html", r.html);
   top.Stage("report.md", r.markdown);
   top.Stage("report.json", r.json);
   if (figures) figures->Commit();
   top.Commit();
-  // Figures of an earlier report that this one no longer draws would be stale.
+  // Figures of an earlier report that this one no longer draws would be stale (Commit removes
+  // them when this report has figures; this loop also when it has none).
   std::set<std::string> current;
   for (const auto& [name, svg] : r.figures) current.insert(name);
   std::error_code ec;

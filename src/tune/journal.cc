@@ -1,6 +1,7 @@
 #include "tune/journal.h"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -22,22 +23,50 @@ json Vec(const std::vector<double>& v) { return json(v); }
 json Vec(const Eigen::VectorXd& v) { return json(std::vector<double>(v.data(), v.data() + v.size())); }
 json Num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
+/// Whether the file's last byte is not a newline (a record cut short by a kill).
+bool EndsTorn(const std::string& path) {
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in || in.tellg() <= 0) return false;
+  in.seekg(-1, std::ios::end);
+  char c = '\n';
+  in.get(c);
+  return c != '\n';
+}
+
 }  // namespace
 
 JournalContents ParseJournal(std::istream& in, const std::string& path, const std::string& fingerprint) {
+  // The format: one header line ({"fingerprint": ...}) first, then records, and after each
+  // resume a marker line ({"resumed": n}). A line that is not JSON is torn (a line cut short
+  // by a killed process) and is accepted only where a kill can leave one: as the last line, or
+  // just before the marker of the resume that followed the kill. Anything else is a damaged
+  // or foreign file, refused with its line, never skipped.
   JournalContents out;
   std::string line;
   int number = 0;
+  int torn_line = 0;  // an unparsed line not yet followed by a resume marker
   while (std::getline(in, line)) {
     ++number;
+    const std::string at = path + ":" + std::to_string(number) + ": ";
     json j;
+    bool parsed = true;
     try {
       j = json::parse(line);
     } catch (const json::exception&) {
-      ++out.torn;  // a line cut short by a killed process: its evaluation is simply redone
+      parsed = false;
+    }
+    const bool marker = parsed && j.is_object() && j.contains("resumed") && j.size() == 1;
+    if (torn_line != 0 && !marker) {
+      throw InputError(path + ":" + std::to_string(torn_line) +
+                       ": not a journal record (not JSON, and not the last line: a killed run "
+                       "leaves a cut line only at the end)");
+    }
+    if (!parsed) {
+      if (!out.header) throw InputError(at + "not a quadtune journal (the first line is not JSON)");
+      torn_line = number;
+      ++out.torn;  // its evaluation is simply redone
       continue;
     }
-    const std::string at = path + ":" + std::to_string(number) + ": ";
     // A line that is JSON but not a record (a value of the wrong type, a missing key, a number
     // out of range) is a damaged or foreign file: refused with its line, never taken as
     // something else.
@@ -48,7 +77,17 @@ JournalContents ParseJournal(std::istream& in, const std::string& path, const st
           throw InputError(at + "this journal belongs to another run (problem, seed or stages "
                                 "differ); start afresh without --resume");
         }
+        if (out.header) throw InputError(at + "a second header line: not one run's journal");
+        if (number != 1) throw InputError(at + "the header must be the first line");
         out.header = true;
+        continue;
+      }
+      if (!out.header) throw InputError(path + ": not a quadtune journal (no header line)");
+      if (marker) {
+        if (!j["resumed"].is_number_integer() || j["resumed"].get<long long>() < 0) {
+          throw InputError(at + "resumed: expected a count of replayed records");
+        }
+        torn_line = 0;
         continue;
       }
       auto integer = [&](const char* key, long long lo, long long hi) {
@@ -86,7 +125,12 @@ JournalContents ParseJournal(std::istream& in, const std::string& path, const st
       e.pareto = numbers("pareto");
       if (j.contains("terms")) e.terms = numbers("terms");
       e.detail = j.at("detail").dump();
-      out.records[{r.start, r.index}] = std::move(r);
+      // A run evaluates each (start, index) once: a second record of it is not this run's.
+      const std::pair<int, int> key{r.start, r.index};
+      if (!out.records.emplace(key, std::move(r)).second) {
+        throw InputError(at + "a second record of evaluation " + std::to_string(key.second) +
+                         " of start " + std::to_string(key.first) + ": not one run's journal");
+      }
     } catch (const json::exception& ex) {
       throw InputError(at + "not a journal record (" + ex.what() + ")");
     }
@@ -106,10 +150,25 @@ JsonlJournal::JsonlJournal(std::string path, bool resume, const std::string& fin
   }
   // A new journal truncates the old file, a resumed one is appended to; a symbolic link at
   // the name is refused (O_NOFOLLOW: ELOOP), never written through.
-  const int flags = O_WRONLY | O_CREAT | O_NOFOLLOW | O_CLOEXEC | (resume ? O_APPEND : O_TRUNC);
-  const int fd = ::open(path_.c_str(), flags, 0644);
+  // O_NONBLOCK: a FIFO at the name fails (ENXIO) instead of blocking the open forever.
+  const int flags =
+      O_WRONLY | O_CREAT | O_NOFOLLOW | O_CLOEXEC | O_NONBLOCK | (resume ? O_APPEND : 0);
+  const int fd = ::open(path_.c_str(), flags, 0666);  // less the umask, as any new file
   if (fd < 0) {
     throw InputError(path_ + ": cannot open the journal for writing: " + std::strerror(errno));
+  }
+  // A hard link at the name would make the run write into another file (O_NOFOLLOW does not
+  // see one): the journal must be a regular file with one name, checked before it is emptied.
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode) || st.st_nlink != 1) {
+    ::close(fd);
+    throw InputError(path_ + ": the journal is not a regular file with a single name (a hard "
+                             "link or a device?); it is not written");
+  }
+  if (!resume && ::ftruncate(fd, 0) != 0) {
+    const int err = errno;
+    ::close(fd);
+    throw InputError(path_ + ": cannot empty the journal: " + std::strerror(err));
   }
   file_ = ::fdopen(fd, resume ? "ab" : "wb");
   if (file_ == nullptr) {
@@ -119,8 +178,12 @@ JsonlJournal::JsonlJournal(std::string path, bool resume, const std::string& fin
   try {
     if (!resume) {
       Write(json{{"fingerprint", fingerprint}}.dump() + "\n");
-    } else if (torn_ > 0) {
-      Write("\n");  // start on a fresh line after a torn one
+    } else {
+      // The marker of this resume; after a torn line it starts on a fresh line, which is what
+      // lets the reader accept that line in the middle of the file and nothing else.
+      std::string marker = json{{"resumed", records_.size()}}.dump() + "\n";
+      if (EndsTorn(path_)) marker.insert(marker.begin(), '\n');
+      Write(marker);
     }
   } catch (...) {
     std::fclose(file_);  // the destructor does not run for a constructor that throws

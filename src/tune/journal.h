@@ -1,7 +1,7 @@
 // Journal: the append-only record of a tuning run (journal.jsonl, one JSON object per
 // evaluation, flushed as each completes). A resumed run answers every recorded evaluation from
 // it instead of simulating, so an interrupted run continues without losing or repeating one;
-// a torn last line (a killed process) is ignored.
+// a line torn by a killed process is ignored (see ParseJournal).
 #pragma once
 
 #include <cstdio>
@@ -21,9 +21,12 @@ struct JournalContents {
   bool header = false;
 };
 
-/// Reads journal text (what --resume reads). A line that is not JSON is torn (skipped); a JSON
-/// line that is not a record of this format, or a header of another run (`fingerprint`
-/// differs), or no header at all is an InputError naming `path` and the line.
+/// Reads journal text (what --resume reads): the header line first, then records, and after
+/// each resume a marker line {"resumed": n}. A line that is not JSON is torn (skipped) where a
+/// killed process leaves one: as the last line, or just before a resume marker. Anything else
+/// is an InputError naming `path` and the line: a line not JSON elsewhere, a JSON line that is
+/// not a record of this format, a record before the header, a second header, a header of
+/// another run (`fingerprint` differs), a second record of one (start, index), no header.
 [[nodiscard]] JournalContents ParseJournal(std::istream& in, const std::string& path,
                                            const std::string& fingerprint);
 

@@ -7,3 +7,4 @@ quadtune_add_test(app_certify_map_test SOURCES certify_map_test.cc LIBS quadtune
 quadtune_add_test(app_tune_analysis_test SOURCES tune_analysis_test.cc LIBS quadtune::app)
 quadtune_add_test(app_diagnose_test SOURCES diagnose_test.cc LIBS quadtune::app)
 quadtune_add_test(app_init_test SOURCES init_test.cc LIBS quadtune::app)
+quadtune_add_test(app_work_test SOURCES work_test.cc LIBS quadtune::app)

@@ -334,6 +334,14 @@ TEST(QuadraticCheck, CommittedCertificateIsConsistentAndPlantedFaultsAreCaught) 
   const nlohmann::json j = nlohmann::json::parse(text);
   auto fails = [](const nlohmann::json& t) { return !CheckQuadraticCertificateJson(t.dump()).consistent; };
   {
+    nlohmann::json t = j;  // a key quadtune does not write (issue 16), deep in a list
+    t["refutation"]["runs"][0]["proved_by_hand"] = true;
+    const CheckResult r = CheckQuadraticCertificateJson(t.dump());
+    ASSERT_FALSE(r.consistent);
+    EXPECT_EQ(r.mismatches.front().rfind("refutation.runs[].proved_by_hand: unknown key", 0), 0u)
+        << r.mismatches.front();
+  }
+  {
     nlohmann::json t = j;  // a level 100 times larger: not invariant with the recorded G
     t["level"] = j["level"].get<double>() * 100.0;
     EXPECT_TRUE(fails(t));

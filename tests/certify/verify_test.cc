@@ -134,6 +134,71 @@ TEST(CheckCertificate, AcceptsAFreshCertificateAndRejectsATamperedConstant) {
   EXPECT_THROW((void)CheckCertificateJson("{not json"), InputError);
 }
 
+// Issue 16: check-certificate refuses what quadtune does not write, at any depth, and names
+// each unknown key once (the schema is generated from the writer, so every key a fresh
+// certificate has is known).
+TEST(CheckCertificate, UnknownKeysAreRefusedAndNamedOnce) {
+  const std::string text = CertificateJson(Verify(ShortHover(0.02, 400)));
+  ASSERT_TRUE(CheckCertificateJson(text).consistent);
+  auto names = [](const CheckResult& r, const std::string& key) {
+    int n = 0;
+    for (const std::string& m : r.mismatches) n += m.rfind(key + ": unknown key", 0) == 0;
+    return n;
+  };
+  nlohmann::json top = nlohmann::json::parse(text);
+  top["verified_by"] = "someone";
+  const CheckResult r1 = CheckCertificateJson(top.dump());
+  EXPECT_FALSE(r1.consistent);
+  EXPECT_EQ(names(r1, "verified_by"), 1);
+  nlohmann::json deep = nlohmann::json::parse(text);
+  deep["constants"]["beta_1"]["certified_by_hand"] = true;
+  deep["refutation"]["runs"][0]["max_e_p"] = 0.0;
+  const CheckResult r2 = CheckCertificateJson(deep.dump());
+  EXPECT_EQ(names(r2, "constants.beta_1.certified_by_hand"), 1);
+  EXPECT_EQ(names(r2, "refutation.runs[].max_e_p"), 1);
+  // An unknown object is named once, not each key inside it.
+  nlohmann::json nested = nlohmann::json::parse(text);
+  nested["extra"] = {{"a", 1}, {"b", {{"c", 2}}}};
+  const CheckResult r3 = CheckCertificateJson(nested.dump());
+  EXPECT_EQ(names(r3, "extra"), 1);
+  EXPECT_EQ(names(r3, "extra.a"), 0);
+}
+
+// Issue 16: a certified run whose steady error exceeds the time-free envelope
+// max(||e_p(0)||, sqrt(2 max(V_T0, mu_0)) / min Gamma_p) contradicts the verdict; one just
+// inside it does not; and a run of a scenario outside the region is named.
+TEST(CheckCertificate, SteadyErrorAboveTheEnvelopeOfACertifiedRunIsInconsistent) {
+  const VerifyInput in = ShortHover(0.02, 400);
+  const Certificate c = Verify(in);
+  ASSERT_EQ(c.verdict, "certified");
+  const std::string text = CertificateJson(c);
+  const double mu0 = c.theorem.mu_0;
+  const double envelope =
+      std::max(c.region.scenarios[0].e_p0_abs.norm(),
+               std::sqrt(2.0 * std::max(c.runs[0].V_T0, mu0)) / in.gains.Gamma_p.minCoeff());
+  ASSERT_LT(c.runs[0].steady_error_max, envelope);  // the real run is inside
+  auto with_steady = [&](double v) {
+    nlohmann::json j = nlohmann::json::parse(text);
+    j["refutation"]["runs"][0]["steady_error_max"] = v;
+    return CheckCertificateJson(j.dump());
+  };
+  // 1e-3 relative: three orders above the checker's slack (kRefutationRelTol = 1e-6), three
+  // below any real breach.
+  EXPECT_TRUE(with_steady(envelope * (1.0 - 1e-3)).consistent);
+  const CheckResult above = with_steady(envelope * (1.0 + 1e-3));
+  EXPECT_FALSE(above.consistent);
+  ASSERT_FALSE(above.mismatches.empty());
+  EXPECT_EQ(above.mismatches.front().rfind("refutation.runs[0].steady_error_max", 0), 0u)
+      << above.mismatches.front();
+  nlohmann::json stranger = nlohmann::json::parse(text);
+  stranger["refutation"]["runs"][0]["scenario"] = "not_a_scenario";
+  const CheckResult r = CheckCertificateJson(stranger.dump());
+  EXPECT_FALSE(r.consistent);
+  bool named = false;
+  for (const std::string& m : r.mismatches) named |= m.rfind("refutation.runs[0].scenario", 0) == 0;
+  EXPECT_TRUE(named);
+}
+
 TEST(Verify, RefutationCatchesAFalseDeclaredBound) {
   // A fast torque disturbance (delta_tau = 0.3 * 40 = 12 rad/s^3) declared as 0.002: the
   // algebra certifies, the simulated V_T leaves the envelope (34), and the verdict is unknown.

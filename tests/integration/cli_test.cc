@@ -402,6 +402,28 @@ TEST(CliUsage, ReportOnADirectoryWithoutARunExits2) {
   EXPECT_TRUE(work.Entries().empty());
 }
 
+// Issue 16: a request whose work is certainly absurd (here a 1e-9 s RK4 step over the smoke
+// problem's horizon, capped by max_steps at 1e9 steps per run, times a 1e6-evaluation budget) is
+// refused before it starts, with its arithmetic, exit 2 and nothing written.
+TEST(CliUsage, AnAbsurdAmountOfWorkIsRefusedBeforeTheRunStarts) {
+  QUADTUNE_REQUIRE_BINARY();
+  TempDir work, cap;
+  problem::Problem p = problem::LoadProblemFile((SourceDir() / "problems" / "smoke.yaml").string());
+  p.simulation.integrator = sim::IntegratorType::kRk4;
+  p.simulation.step = 1e-9;
+  p.simulation.max_steps = 1'000'000'000;
+  const fs::path file = work.path() / "absurd.yaml";
+  WriteText(file, problem::SaveProblemString(p));
+  const fs::path out = work.path() / "out";
+  const ProcessResult r = RunQuadtune(
+      {"tune", file.string(), "--budget", "1000000", "--out", out.string(), "--quiet"}, cap.path());
+  ASSERT_TRUE(r.exited) << r.Describe();
+  EXPECT_EQ(r.exit_code, 2) << r.Describe();
+  EXPECT_TRUE(Contains(r.err, "integrator steps")) << r.err;
+  EXPECT_TRUE(Contains(r.err, "evaluations x 1 scenario x 1e+09 steps per run")) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
 // ------------------------------------------------------------------------------------------------
 // check
 

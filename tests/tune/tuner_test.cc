@@ -2,6 +2,9 @@
 #include "tune/tuner.h"
 
 #include <atomic>
+#include <cerrno>
+#include <csignal>
+#include <cstring>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -9,6 +12,9 @@
 #include <mutex>
 #include <optional>
 #include <sstream>
+
+#include <sys/resource.h>
+#include <sys/stat.h>
 
 #include <gtest/gtest.h>
 
@@ -255,14 +261,27 @@ TEST(TunerTest, AForeignJournalIsAnInputErrorFromParallelStarts) {
 // reason; a write that fails mid-run stops the run with an InputError out of Tune, also from
 // parallel starts and from inside an NLopt callback, never a crash or a silently lost record.
 TEST(TunerTest, AFailedJournalWriteStopsTheRunWithItsReason) {
-  if (!std::filesystem::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  // The journal is a regular file (a device at its name is refused), so a full disk is made
+  // with a file-size limit of zero bytes: the header write fails as it would with no room.
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("quadtune_full_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  rlimit old{};
+  ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &old), 0);
+  const auto old_handler = std::signal(SIGXFSZ, SIG_IGN);  // EFBIG instead of the signal
+  rlimit none = old;
+  none.rlim_cur = 0;
+  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &none), 0);
   try {
-    JsonlJournal journal("/dev/full", false, "x");
-    ADD_FAILURE() << "the header write to /dev/full did not fail";
+    JsonlJournal journal((dir / "journal.jsonl").string(), false, "x");
+    ADD_FAILURE() << "the header write did not fail";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("writing the journal failed"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("No space left"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(std::strerror(EFBIG)), std::string::npos) << e.what();
   }
+  ::setrlimit(RLIMIT_FSIZE, &old);
+  std::signal(SIGXFSZ, old_handler);
+  std::filesystem::remove_all(dir);
   struct FailingLog final : EvaluationLog {
     std::atomic<int> records{0};
     std::optional<Evaluation> Replay(int, int, const Eigen::VectorXd&) override { return std::nullopt; }
@@ -320,6 +339,108 @@ TEST(TunerTest, ADamagedJournalIsAnInputErrorNamingItsLine) {
   EXPECT_NE(message(head + "{\"start\":0}\n").find("j.jsonl:2: not a journal record"), std::string::npos);
   EXPECT_NE(message("{\"fingerprint\":7}\n").find("another run"), std::string::npos);
   EXPECT_NE(message("{\"start\":0," + rest).find("no header"), std::string::npos);
+}
+
+// Issue 16: the reader accepts a line that is not JSON only where a killed process leaves one
+// (the last line, or just before the marker of the resume that followed), and refuses what a
+// run never writes: such a line elsewhere, records before the header, a second header, a
+// second record of one evaluation.
+TEST(TunerTest, TheJournalReaderAcceptsOnlyWhatARunAndItsKillsCanLeave) {
+  const std::string head = "{\"fingerprint\":\"f\"}\n";
+  auto record = [](int index) {
+    return "{\"start\":0,\"index\":" + std::to_string(index) +
+           ",\"stage\":0,\"u\":[0.5],\"cost\":1,\"constraints\":[],\"feasible\":true,"
+           "\"residuals\":[],\"pareto\":[],\"detail\":{}}\n";
+  };
+  auto read = [](const std::string& text) {
+    std::istringstream in(text);
+    return ParseJournal(in, "j.jsonl", "f");
+  };
+  auto message = [&](const std::string& text) {
+    try {
+      (void)read(text);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(read)");
+  };
+  const std::string torn = "{\"start\":0,\"ind\n";
+  // A kill, a resume (its marker), another kill: both cut lines are where kills leave them.
+  const JournalContents c =
+      read(head + record(0) + torn + "{\"resumed\":1}\n" + record(1) + "{\"start\":0,\"in");
+  EXPECT_EQ(c.records.size(), 2u);
+  EXPECT_EQ(c.torn, 2);
+  EXPECT_EQ(read(head + record(0) + "{\"resumed\":1}\n" + record(1)).records.size(), 2u);
+  // A line that is not JSON in the middle, with no resume after it: damage, not a kill.
+  EXPECT_NE(message(head + record(0) + torn + record(1)).find("j.jsonl:3: not a journal record"),
+            std::string::npos);
+  EXPECT_NE(message(head + "\n" + record(0)).find("j.jsonl:2:"), std::string::npos);
+  EXPECT_NE(message(record(0) + head).find("no header"), std::string::npos);
+  EXPECT_NE(message(head + record(0) + head).find("j.jsonl:3: a second header"),
+            std::string::npos);
+  EXPECT_NE(message(head + record(0) + record(0)).find("j.jsonl:3: a second record"),
+            std::string::npos);
+  EXPECT_NE(message("garbage\n" + head).find("j.jsonl:1:"), std::string::npos);
+  EXPECT_NE(message(head + "{\"resumed\":-1}\n").find("j.jsonl:2: resumed"), std::string::npos);
+}
+
+// Two kills and two resumes end with the uninterrupted run's result, and the journal the
+// writer leaves is one the strict reader accepts (each resume writes its marker).
+TEST(TunerTest, TwoKillsAndTwoResumesGiveTheUninterruptedResult) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("quadtune_twokills_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "journal.jsonl").string();
+  std::atomic<int> calls{0};
+  std::atomic<bool> stop{false};
+  std::atomic<int> stop_after{-1};
+  const ObjectiveFn f = [&](const Eigen::VectorXd& x, bool) {
+    if (++calls == stop_after.load()) stop = true;
+    return Value(std::pow(x[0] - 0.3, 2) + std::pow(x[1] + 0.7, 4) + 0.1 * std::sin(5 * x[0]));
+  };
+  const TunerOptions o = Stages({{"GN_CRS2_LM", 200}, {"LN_NELDERMEAD", 100}}, 1, 1);
+  const Eigen::VectorXd x0 = Eigen::Vector2d(1, 1);
+  const TuneSummary reference = Tune(f, Box(2, -2, 2), x0, o, nullptr, nullptr, nullptr);
+  auto tear = [&] {
+    std::filesystem::resize_file(path, std::filesystem::file_size(path) - 5);
+  };
+  for (int leg = 0; leg < 2; ++leg) {
+    calls = 0;
+    stop = false;
+    stop_after = 60;
+    JsonlJournal journal(path, leg > 0, "test");
+    EXPECT_TRUE(Tune(f, Box(2, -2, 2), x0, o, &journal, &stop, nullptr).interrupted);
+  }
+  tear();
+  calls = 0;
+  stop = false;
+  stop_after = -1;
+  JsonlJournal journal(path, true, "test");
+  EXPECT_EQ(journal.torn_lines(), 1);
+  const TuneSummary resumed = Tune(f, Box(2, -2, 2), x0, o, &journal, &stop, nullptr);
+  EXPECT_EQ(resumed.best_u, reference.best_u);
+  EXPECT_EQ(resumed.evaluations, reference.evaluations);
+  std::filesystem::remove_all(dir);
+}
+
+// Issue 16: a hard link at the journal's name (which O_NOFOLLOW does not see) would make the
+// run empty and write another file; a FIFO would block the open. Both are refused, and the
+// link's target is untouched.
+TEST(TunerTest, AHardLinkOrAFifoAtTheJournalsNameIsRefused) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("quadtune_journal_link_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto victim = dir / "victim.txt";
+  std::ofstream(victim) << "precious\n";
+  std::filesystem::create_hard_link(victim, dir / "journal.jsonl");
+  EXPECT_THROW(JsonlJournal((dir / "journal.jsonl").string(), false, "test"), InputError);
+  std::ifstream in(victim);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "precious");
+  ASSERT_EQ(::mkfifo((dir / "fifo.jsonl").c_str(), 0600), 0);
+  EXPECT_THROW(JsonlJournal((dir / "fifo.jsonl").string(), false, "test"), InputError);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
