@@ -22,6 +22,10 @@ PACKAGES=(cmake g++ make pkg-config libeigen3-dev libnlopt-cxx-dev libceres-dev 
 # clang, libclang-rt-14-dev (libFuzzer and the clang sanitizer runtimes), libomp-dev (clang's
 # OpenMP) and llvm-14 (llvm-symbolizer, for symbolised fuzzer reports): the fuzz preset only.
 
+# Open MPI, for the MPI build (CMake QUADTUNE_MPI, presets mpi and ci; docs/cluster.md): the
+# test job and cluster users only. The default build (demo, release) has no MPI.
+MPI_PACKAGES=(libopenmpi-dev openmpi-bin)
+
 # The benchmark's plain reference point (tests/bench/numpy_paper.py) and the tuner's peers
 # (tests/bench/peer_bench.py: CMA-ES and Optuna TPE, run against quadtune, never by it) only.
 BENCH_PACKAGES=(python3 python3-numpy python3-scipy python3-cmaes python3-optuna)
@@ -59,7 +63,7 @@ stage() {  # $1 = what; prints a timestamped line, so CI logs show how long each
 }
 
 case "${1:-}" in
-  deps) printf '%s\n' "${PACKAGES[@]}" ;;
+  deps) printf '%s\n' "${PACKAGES[@]}" "${MPI_PACKAGES[@]}" ;;
   demo)
     install_missing
     build release
@@ -88,7 +92,7 @@ case "${1:-}" in
     ;;
   test)
     # README "Reliability": each stage fails the run on its own; all three always run in CI.
-    install_missing
+    install_missing "${MPI_PACKAGES[@]}"
     stage "ci: build"
     build ci
     stage "ci: tests"

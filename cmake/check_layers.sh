@@ -8,7 +8,7 @@
 set -euo pipefail
 root="${1:-$(dirname "${BASH_SOURCE[0]}")/..}"
 cd "$root/src"
-order=(common model scenario control sim cost certify tune assure problem report app cli)
+order=(common cluster model scenario control sim cost certify tune assure problem report app cli)
 declare -A rank
 for i in "${!order[@]}"; do rank[${order[$i]}]=$i; done
 fail=0
@@ -29,6 +29,9 @@ for file in $(find . -name '*.h' -o -name '*.cc' | sort); do
   third() { grep -n -E "$1" "$file" || true; }
   if [[ "$module" != problem ]] && [[ -n "$(third '^#include <yaml-cpp/')" ]]; then
     echo "src/${file#./}: yaml-cpp outside problem/"; fail=1
+  fi
+  if [[ "$module" != cluster ]] && [[ -n "$(third '^#include <mpi\.h>')" ]]; then
+    echo "src/${file#./}: mpi.h outside cluster/"; fail=1
   fi
   if [[ "$module" != tune && "$module" != certify ]] && [[ -n "$(third '^#include <(nlopt|ceres/|omp\.h)')" ]]; then
     echo "src/${file#./}: NLopt, Ceres or OpenMP outside tune/ and certify/"; fail=1

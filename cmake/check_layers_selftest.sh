@@ -19,6 +19,8 @@ plant model/airframe.h '#include "cost/metrics.h"'
 plant cost/metrics.cc '#include <yaml-cpp/yaml.h>'
 plant sim/simulate.cc '#include <omp.h>'
 plant certify/verify.h '#include <nlohmann/json.hpp>'
+plant app/guarantee.cc '#include <mpi.h>'
+plant common/errors.h '#include "cluster/cluster.h"'
 # And the tree as it is passes.
 bash "$root/cmake/check_layers.sh" "$root" > /dev/null || { echo "the clean tree fails"; status=1; }
 (( status == 0 )) && echo "check_layers.sh detects every planted fault"

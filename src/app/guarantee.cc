@@ -1,6 +1,7 @@
 #include "app/guarantee.h"
 
 #include "app/work.h"
+#include "cluster/cluster.h"
 
 #include <chrono>
 #include <cmath>
@@ -81,16 +82,56 @@ GuaranteeResult RunGuarantee(const GuaranteeInput& in) {
   const auto& requirements = r.requirements;
   const auto& options = r.options;
   // Member i depends on (seed, i) only and writes members[i]: any thread count, same bytes.
-  tune::ParallelFor(static_cast<int>(r.n), r.threads, [&](int i) {
+  // In an MPI job each rank simulates its contiguous block of members and the outcomes are
+  // gathered in index order (cluster.h), so any number of ranks gives the same bytes too; the
+  // draws themselves are cheap and made on every rank.
+  for (long long i = 0; i < r.n; ++i) {
     GuaranteeMember& m = r.members[static_cast<std::size_t>(i)];
     m.index = i;
     m.x = p.uncertainty.DrawMember(options.seed, static_cast<std::uint64_t>(i));
-    m.noise_stream = NoiseStream(p.uncertainty, options.seed, i);
-    const assure::MemberOutcome o = EvaluateMember(p, requirements, m.x, m.noise_stream, false);
-    m.margins = o.margins;
-    m.margin = o.margin;
-    m.binding = o.worst_requirement;
-  });
+    m.noise_stream = NoiseStream(p.uncertainty, options.seed, static_cast<int>(i));
+  }
+  const int ranks = cluster::Size(), rank = cluster::Rank();
+  const long long begin = cluster::BlockBegin(r.n, rank, ranks);
+  const long long end = cluster::BlockBegin(r.n, rank + 1, ranks);
+  auto run_block = [&] {
+    tune::ParallelFor(static_cast<int>(end - begin), r.threads, [&](int k) {
+      GuaranteeMember& m = r.members[static_cast<std::size_t>(begin + k)];
+      const assure::MemberOutcome o = EvaluateMember(p, requirements, m.x, m.noise_stream, false);
+      m.margins = o.margins;
+      m.margin = o.margin;
+      m.binding = o.worst_requirement;
+    });
+  };
+  if (ranks == 1) {
+    run_block();
+  } else {
+    // A failure inside one rank's block would leave the others waiting for its outcomes: it
+    // ends the job, with its message (cluster::AbortJob).
+    try {
+      run_block();
+    } catch (const std::exception& e) {
+      cluster::AbortJob(e.what(), 2);
+    }
+    cluster::FaultPoint();
+    // Per member: its margins, then the binding requirement (an index, exact in a double).
+    const int per = static_cast<int>(requirements.size()) + 1;
+    std::vector<double> mine;
+    mine.reserve(static_cast<std::size_t>((end - begin) * per));
+    for (long long i = begin; i < end; ++i) {
+      const GuaranteeMember& m = r.members[static_cast<std::size_t>(i)];
+      mine.insert(mine.end(), m.margins.begin(), m.margins.end());
+      mine.push_back(static_cast<double>(m.binding));
+    }
+    const std::vector<double> all = cluster::AllGatherBlocks(mine, r.n, per);
+    for (long long i = 0; i < r.n; ++i) {
+      GuaranteeMember& m = r.members[static_cast<std::size_t>(i)];
+      const auto* v = all.data() + i * per;
+      m.margins.assign(v, v + per - 1);
+      m.binding = static_cast<int>(v[per - 1]);
+      m.margin = m.margins[static_cast<std::size_t>(m.binding)];
+    }
+  }
   for (const auto& m : r.members) {
     if (!(m.margin > 0.0)) r.violating.push_back(m.index);
     if (m.margin < r.members[static_cast<std::size_t>(r.worst)].margin) r.worst = m.index;

@@ -26,9 +26,11 @@ double StepsPerRunAtLeast(const sim::SimulationOptions& s) {
   return std::max(1.0, std::min(steps, static_cast<double>(s.max_steps)));
 }
 
-WorkEstimate EstimateWork(const problem::Problem& p, double repeats, const std::string& what) {
+WorkEstimate EstimateWork(const problem::Problem& p, double repeats, const std::string& what,
+                          int scenario_count) {
   WorkEstimate w;
-  const double scenarios = static_cast<double>(std::max<std::size_t>(1, p.scenarios.size()));
+  const double scenarios = std::max(
+      1.0, scenario_count >= 0 ? scenario_count : static_cast<double>(p.scenarios.size()));
   w.runs = std::max(1.0, repeats) * scenarios;
   w.steps_per_run = StepsPerRunAtLeast(p.simulation);
   w.steps = w.runs * w.steps_per_run;

@@ -28,9 +28,10 @@ struct WorkEstimate {
   std::string how;             ///< The product in words ("500 evaluations x 3 scenarios").
 };
 
-/// `repeats` runs of every scenario of `p` (evaluations, members), described as `what`.
+/// `repeats` runs of every scenario of `p` (evaluations, members), described as `what`; of
+/// `scenarios` of them when given (simulate --scenario).
 [[nodiscard]] WorkEstimate EstimateWork(const problem::Problem& p, double repeats,
-                                        const std::string& what);
+                                        const std::string& what, int scenarios = -1);
 
 /// Evaluations a tuner run with `options` may make: the initial point and every stage.
 [[nodiscard]] double TunerEvaluations(const tune::TunerOptions& options);

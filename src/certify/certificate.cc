@@ -565,6 +565,9 @@ CheckResult CheckCertificateJson(const std::string& text) {
     }
     if (span == nullptr) {
       mismatch(p + ".scenario", scenario.dump(), "a scenario of region.scenarios");
+    } else if (!Same(r_v0, span->V_T0)) {
+      // The run starts where its scenario does: the bounds below are taken at its V_T(0).
+      mismatch(p + ".V_T0", Show(r_v0), "its scenario's V_T0 = " + Show(span->V_T0));
     }
     // Steady error (strict mode): from (34), V_T(t) <= Vb = max(V_T(0), mu_0') for all t, and
     // d||e_p||/dt <= -gamma ||e_p|| + sqrt(2 Vb) (gamma = min Gamma_p) keeps ||e_p(t)|| below
@@ -590,6 +593,17 @@ CheckResult CheckCertificateJson(const std::string& text) {
       mismatch(p, "max_V_T " + Show(r_max) + " (status " + status.dump() + ") under a certified verdict",
                "a violation in refutation.violations (max V_T above " + Show(r_bound) +
                    " or a run that stopped)");
+    }
+  }
+  // A checked refutation ran every scenario of the region: one without a run is a claim
+  // without its evidence.
+  if (t.all_hold) {
+    for (const ScenarioSpan& sp : region.scenarios) {
+      bool ran = false;
+      for (const json& run : runs) {
+        ran = ran || (run.is_object() && run.contains("scenario") && run.at("scenario") == sp.name);
+      }
+      if (!ran) mismatch("refutation.runs", "no run of scenario " + sp.name, "one per scenario of the region");
     }
   }
   const json& claim = Get(j, "", "claim");

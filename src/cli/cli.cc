@@ -4,12 +4,14 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "certify/certificate.h"
+#include "cluster/cluster.h"
 #include "cli/commands.h"
 #include "common/errors.h"
 #include "report/report.h"
@@ -199,7 +201,12 @@ int RunCli(int argc, const char* const* argv, std::ostream& out, std::ostream& e
       "2 bad input or failure."};
   app.set_version_flag("--version", QUADTUNE_VERSION);
   app.require_subcommand(1);
-  Context ctx{out, err, nullptr, ""};
+  // In an MPI job only rank 0 prints: the others run the same code on the same inputs, so their
+  // messages would be copies (cluster.h). A failure of their own ends the job with its message
+  // (cluster::AbortJob).
+  std::ostringstream follower_out, follower_err;
+  const bool writer = cluster::IsWriter();
+  Context ctx{writer ? out : follower_out, writer ? err : follower_err, nullptr, ""};
   for (int i = 0; i < argc; ++i) ctx.command_line += (i ? " " : "") + std::string(argv[i]);
   AddSimulateCommand(app, ctx);
   AddVerifyCommand(app, ctx);
@@ -219,39 +226,47 @@ int RunCli(int argc, const char* const* argv, std::ostream& out, std::ostream& e
   app.footer([&app] { return CommandSynopses(app); });
   app.set_help_all_flag("--help-all", "Print this help message and every command's own, and exit");
   if (const std::string unknown = UnknownCommand(app, argc, argv); !unknown.empty()) {
-    err << "quadtune: unknown command '" << unknown << "'; valid commands are: "
+    ctx.err << "quadtune: unknown command '" << unknown << "'; valid commands are: "
         << CommandNames(app) << "\nRun 'quadtune --help' for usage.\n";
     return kExitBadInput;
   }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
-    out << app.help();
+    ctx.out << app.help();
     return kExitOk;
   } catch (const CLI::CallForAllHelp& e) {
-    out << app.help("", CLI::AppFormatMode::All);
+    ctx.out << app.help("", CLI::AppFormatMode::All);
     return kExitOk;
   } catch (const CLI::CallForVersion& e) {
-    out << "quadtune " << QUADTUNE_VERSION << "\n";
+    ctx.out << "quadtune " << QUADTUNE_VERSION << "\n";
     return kExitOk;
   } catch (const CLI::ParseError& e) {
     // Subcommand help (--help after a subcommand) is also a ParseError with exit code 0.
     if (e.get_exit_code() == 0) {
       std::ostringstream help;
       app.exit(e, help, help);
-      out << help.str();
+      ctx.out << help.str();
       return kExitOk;
     }
-    err << "quadtune: " << e.what() << "\nRun 'quadtune --help' for usage.\n";
+    ctx.err << "quadtune: " << e.what() << "\nRun 'quadtune --help' for usage.\n";
     return kExitBadInput;
+  }
+  if (cluster::Size() > 1 && !ctx.distributed) {
+    if (!writer) return kExitOk;
+    ctx.err << "quadtune: this command runs on rank 0 alone; the other " << cluster::Size() - 1
+            << " ranks of the MPI job have nothing to do (distributed: guarantee; "
+               "docs/cluster.md)\n";
   }
   try {
     return ctx.action ? ctx.action() : kExitBadInput;
   } catch (const InputError& e) {
-    err << "quadtune: error:\n" << e.what() << "\n";
+    ctx.err << "quadtune: error:\n" << e.what() << "\n";
     return kExitBadInput;
   } catch (const std::exception& e) {
-    err << "quadtune: internal error: " << e.what() << "\n";
+    // Not silenced on the other ranks of a job: an internal error may be theirs alone.
+    (writer ? ctx.err : err) << "quadtune" << (writer ? "" : " (rank " + std::to_string(cluster::Rank()) + ")")
+                             << ": internal error: " << e.what() << "\n";
     return kExitBadInput;
   }
 }

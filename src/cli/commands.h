@@ -23,6 +23,9 @@ struct Context {
   std::ostream& err;
   std::function<int()> action;
   std::string command_line;  ///< The exact command, for reports.
+  /// Set by a command whose work is split over the ranks of an MPI job (cluster.h): every rank
+  /// runs its action. Any other command runs on rank 0 alone.
+  bool distributed = false;
 };
 
 void AddSimulateCommand(CLI::App& app, Context& ctx);

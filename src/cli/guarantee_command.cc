@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include "app/guarantee.h"
+#include "cluster/cluster.h"
 #include "cli/commands.h"
 #include "report/output_dir.h"
 
@@ -41,12 +42,29 @@ int RunGuaranteeCommand(GuaranteeArgs a, Context& ctx) {
     in.violations = static_cast<int>(*a.violations);
   }
   in.seed = ParseSeed(a.seed);
-  report::OutputDir dir(a.out_dir, {.owns = {"guarantee.json", "worst.yaml", "metrics.json",
-                                             "nominal.yaml", "trace.csv", "trace_*.csv",
-                                             "violation_member_*.yaml"},
-                                    .force = a.force,
-                                    .inputs = {a.problem_file, a.gains_file},
-                                    .command = "quadtune guarantee"});
+  // The members are distributed over the ranks of an MPI job (docs/cluster.md); rank 0 alone
+  // takes the directory, writes and prints. Its directory checks come before the work, and the
+  // other ranks learn of a refusal before they start.
+  if (!cluster::IsWriter()) {
+    if (!cluster::AllAgree(true)) return kExitBadInput;
+    const app::GuaranteeResult r = app::RunGuarantee(in);
+    return r.holds ? kExitOk : kExitNegative;
+  }
+  std::optional<report::OutputDir> taken;
+  try {
+    taken.emplace(a.out_dir, report::OutputPolicy{
+                                 .owns = {"guarantee.json", "worst.yaml", "metrics.json",
+                                          "nominal.yaml", "trace.csv"},
+                                 .owns_patterns = {"trace_*.csv", "violation_member_*.yaml"},
+                                 .force = a.force,
+                                 .inputs = {a.problem_file, a.gains_file},
+                                 .command = "quadtune guarantee"});
+  } catch (...) {
+    (void)cluster::AllAgree(false);
+    throw;
+  }
+  (void)cluster::AllAgree(true);
+  report::OutputDir& dir = *taken;
   const app::GuaranteeResult r = app::RunGuarantee(in);
   dir.Stage("guarantee.json", app::GuaranteeJson(r));
   const app::GuaranteeMember& worst = r.members[static_cast<std::size_t>(r.worst)];
@@ -73,6 +91,7 @@ int RunGuaranteeCommand(GuaranteeArgs a, Context& ctx) {
 
   char buf[256];
   ctx.out << "quadtune guarantee " << in.problem.name << ": " << r.n << " members, "
+          << (cluster::Size() > 1 ? std::to_string(cluster::Size()) + " ranks x " : std::string())
           << r.threads << " threads, " << r.wall_seconds << " s\n  " << r.statement << "\n";
   std::snprintf(buf, sizeof buf, "  smallest margin %.6g at member %lld (%s)\n", worst.margin,
                 worst.index, r.requirements[static_cast<std::size_t>(worst.binding)].name.c_str());
@@ -117,7 +136,10 @@ void AddGuaranteeCommand(CLI::App& app, Context& ctx) {
   cmd->add_option("--seed", args->seed, "Seed of the draws (default: uncertainty.guarantee.seed)");
   AddNoReportFlag(cmd, &args->no_report);
   AddForceFlag(cmd, &args->force);
-  cmd->callback([&ctx, args] { ctx.action = [&ctx, args] { return RunGuaranteeCommand(*args, ctx); }; });
+  cmd->callback([&ctx, args] {
+    ctx.distributed = true;  // the members are split over the ranks of an MPI job
+    ctx.action = [&ctx, args] { return RunGuaranteeCommand(*args, ctx); };
+  });
 }
 
 }  // namespace quadtune::cli

@@ -97,8 +97,8 @@ int RunReproduce(const ReproduceArgs& a, Context& ctx) {
                         {.owns = {"reproduce.json", "reproduce.md", "rb_smc_gains.yaml",
                                   "dob_dsc_metrics.json", "rb_smc_metrics.json",
                                   "dob_dsc_problem.yaml", "rb_smc_problem.yaml",
-                                  "dob_dsc_trace.csv", "rb_smc_trace.csv",
-                                  "dob_dsc_trace_*.csv", "rb_smc_trace_*.csv"},
+                                  "dob_dsc_trace.csv", "rb_smc_trace.csv"},
+                         .owns_patterns = {"dob_dsc_trace_*.csv", "rb_smc_trace_*.csv"},
                          .force = a.force,
                          .inputs = {a.dob_problem, a.rbsmc_problem},
                          .command = "quadtune reproduce"});

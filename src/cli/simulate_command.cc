@@ -56,7 +56,8 @@ int RunSimulate(SimulateArgs a, Context& ctx) {
     throw InputError("--scenario: no scenario named '" + a.scenario + "' in " + a.problem_file +
                      "; valid choices are: " + names);
   }
-  app::RefuseAbsurdWork(app::EstimateWork(p, 1.0, "1 run"), "quadtune simulate");
+  app::RefuseAbsurdWork(app::EstimateWork(p, 1.0, "1 run", static_cast<int>(chosen.size())),
+                        "quadtune simulate");
   const std::unique_ptr<control::Controller> controller =
       control::MakeController(p.controller, p.airframe);
   const std::int64_t decimation =

@@ -39,8 +39,8 @@ int RunStressCommand(StressArgs a, Context& ctx) {
                         "quadtune stress");
 
   report::OutputDir dir(a.out_dir, {.owns = {"stress.json", "journal.jsonl", "worst.yaml",
-                                             "metrics.json", "nominal.yaml", "trace.csv",
-                                             "trace_*.csv"},
+                                             "metrics.json", "nominal.yaml", "trace.csv"},
+                                    .owns_patterns = {"trace_*.csv"},
                                     .resume = a.resume,
                                     .force = a.force,
                                     .inputs = {a.problem_file, a.gains_file},

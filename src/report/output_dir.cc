@@ -82,11 +82,10 @@ bool OwnedNameMatches(const std::string& pattern, const std::string& name) {
 std::vector<std::string> OutputDir::Present() const {
   std::vector<std::string> present;
   std::error_code ec;
-  for (const std::string& pattern : policy_.owns) {
-    if (pattern.find('*') == std::string::npos) {
-      if (fs::exists(fs::symlink_status(File(pattern), ec))) present.push_back(pattern);
-      continue;
-    }
+  for (const std::string& name : policy_.owns) {
+    if (fs::exists(fs::symlink_status(File(name), ec))) present.push_back(name);
+  }
+  for (const std::string& pattern : policy_.owns_patterns) {
     std::vector<std::string> found;
     for (fs::directory_iterator it(path_, ec), end; !ec && it != end; it.increment(ec)) {
       const std::string name = it->path().filename().string();
@@ -102,7 +101,10 @@ std::vector<std::string> OutputDir::Present() const {
 
 bool OutputDir::Owns(const std::string& name) const {
   if (name == "problem.yaml") return true;
-  for (const std::string& pattern : policy_.owns) {
+  for (const std::string& owned : policy_.owns) {
+    if (owned == name) return true;
+  }
+  for (const std::string& pattern : policy_.owns_patterns) {
     if (OwnedNameMatches(pattern, name)) return true;
   }
   return false;
@@ -310,9 +312,8 @@ void OutputDir::Commit() {
   for (const Entry& e : entries) written.push_back(fs::path(e.final_path).filename().string());
   for (const std::string& name : Present()) {
     const bool pattern_file = std::any_of(
-        policy_.owns.begin(), policy_.owns.end(), [&](const std::string& p) {
-          return p.find('*') != std::string::npos && OwnedNameMatches(p, name);
-        });
+        policy_.owns_patterns.begin(), policy_.owns_patterns.end(),
+        [&](const std::string& p) { return OwnedNameMatches(p, name); });
     if (pattern_file && std::find(written.begin(), written.end(), name) == written.end()) {
       std::error_code ec;
       fs::remove(File(name), ec);

@@ -20,11 +20,13 @@ namespace quadtune::report {
 struct OutputPolicy {
   /// Files whose presence means an earlier run of this command: refused unless `resume` or
   /// `force` (every file the command writes except problem.yaml, which every command writes and
-  /// a later command may rewrite beside an earlier one, e.g. verify into a simulate run). An
-  /// entry may hold one `*` for names that depend on the result ("trace_*.csv"); at Commit,
-  /// files of such a pattern that this run did not write are removed. Stage refuses a name
-  /// that no entry covers.
+  /// a later command may rewrite beside an earlier one, e.g. verify into a simulate run).
+  /// Literal names: a `*` here (from a user's file name) is a character like any other.
   std::vector<std::string> owns;
+  /// Names that depend on the result, each with one `*` ("trace_*.csv"): they count as an
+  /// earlier run like `owns`, and at Commit those this run did not write are removed. Stage
+  /// refuses a name that neither list covers.
+  std::vector<std::string> owns_patterns;
   bool resume = false;  ///< --resume: the run continues in place.
   bool force = false;   ///< --force: replace the earlier run's files.
   /// Files the command reads: none may be one of the files it writes (owns + problem.yaml).

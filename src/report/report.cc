@@ -2503,7 +2503,7 @@ ReportResult WriteRunReport(const std::string& run_dir, const ReportContext& ctx
   const fs::path fig_dir = fs::path(run_dir) / "figures";
   std::optional<OutputDir> figures;
   if (!r.figures.empty()) {
-    figures.emplace(fig_dir.string(), OutputPolicy{.owns = {"*.svg"}, .force = true,
+    figures.emplace(fig_dir.string(), OutputPolicy{.owns_patterns = {"*.svg"}, .force = true,
                                                    .command = "quadtune report"});
     for (const auto& [name, svg] : r.figures) figures->Stage(name, svg + "\n");
   }

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -23,14 +24,40 @@ json Vec(const std::vector<double>& v) { return json(v); }
 json Vec(const Eigen::VectorXd& v) { return json(std::vector<double>(v.data(), v.data() + v.size())); }
 json Num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
-/// Whether the file's last byte is not a newline (a record cut short by a kill).
-bool EndsTorn(const std::string& path) {
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in || in.tellg() <= 0) return false;
-  in.seekg(-1, std::ios::end);
-  char c = '\n';
-  in.get(c);
-  return c != '\n';
+/// The journal's text, read through one descriptor that is checked first: no symbolic link
+/// (O_NOFOLLOW), no FIFO or device (O_NONBLOCK, then a regular file), one name (no hard link).
+std::string ReadJournalFile(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) {
+    if (errno == ENOENT) throw InputError(path + ": --resume needs the journal of the run to resume");
+    throw InputError(path + ": cannot read the journal: " + std::strerror(errno));
+  }
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode) || st.st_nlink != 1) {
+    ::close(fd);
+    throw InputError(path + ": the journal is not a regular file with a single name (a hard "
+                            "link or a device?); it is not read");
+  }
+  std::string text;
+  char buf[1 << 16];
+  for (;;) {
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const int err = errno;
+      ::close(fd);
+      throw InputError(path + ": cannot read the journal: " + std::strerror(err));
+    }
+    if (n == 0) break;
+    text.append(buf, static_cast<std::size_t>(n));
+  }
+  ::close(fd);
+  return text;
+}
+
+/// The header line a journal of `fingerprint` starts with (format 2: resume markers).
+std::string HeaderLine(const std::string& fingerprint) {
+  return json{{"fingerprint", fingerprint}, {"format", kJournalFormat}}.dump();
 }
 
 }  // namespace
@@ -41,10 +68,13 @@ JournalContents ParseJournal(std::istream& in, const std::string& path, const st
   // by a killed process) and is accepted only where a kill can leave one: as the last line, or
   // just before the marker of the resume that followed the kill. Anything else is a damaged
   // or foreign file, refused with its line, never skipped.
+  // Format 1 (journals of quadtune before resume markers, whose header has no "format") ended
+  // a torn line with a newline and went on: there a line that is not JSON is skipped anywhere.
   JournalContents out;
   std::string line;
   int number = 0;
-  int torn_line = 0;  // an unparsed line not yet followed by a resume marker
+  int format = 0;     // of the header, once read
+  int torn_line = 0;  // the first of unparsed lines not yet followed by a resume marker
   while (std::getline(in, line)) {
     ++number;
     const std::string at = path + ":" + std::to_string(number) + ": ";
@@ -56,14 +86,16 @@ JournalContents ParseJournal(std::istream& in, const std::string& path, const st
       parsed = false;
     }
     const bool marker = parsed && j.is_object() && j.contains("resumed") && j.size() == 1;
-    if (torn_line != 0 && !marker) {
+    if (torn_line != 0 && !marker && parsed && format >= 2) {
       throw InputError(path + ":" + std::to_string(torn_line) +
                        ": not a journal record (not JSON, and not the last line: a killed run "
                        "leaves a cut line only at the end)");
     }
     if (!parsed) {
       if (!out.header) throw InputError(at + "not a quadtune journal (the first line is not JSON)");
-      torn_line = number;
+      // Consecutive cut lines (a kill, then a resume whose marker was itself cut) count as one
+      // stretch, accepted if a marker or the end of the file follows.
+      if (torn_line == 0) torn_line = number;
       ++out.torn;  // its evaluation is simply redone
       continue;
     }
@@ -79,6 +111,15 @@ JournalContents ParseJournal(std::istream& in, const std::string& path, const st
         }
         if (out.header) throw InputError(at + "a second header line: not one run's journal");
         if (number != 1) throw InputError(at + "the header must be the first line");
+        format = 1;
+        if (j.contains("format")) {
+          const json& f = j["format"];
+          if (!f.is_number_integer() || f.get<long long>() < 2 || f.get<long long>() > kJournalFormat) {
+            throw InputError(at + "format: expected 2 to " + std::to_string(kJournalFormat) +
+                             " (a journal of another quadtune version?)");
+          }
+          format = static_cast<int>(f.get<long long>());
+        }
         out.header = true;
         continue;
       }
@@ -141,12 +182,21 @@ JournalContents ParseJournal(std::istream& in, const std::string& path, const st
 
 JsonlJournal::JsonlJournal(std::string path, bool resume, const std::string& fingerprint)
     : path_(std::move(path)) {
+  bool torn_end = false;
   if (resume) {
-    std::ifstream in(path_);
-    if (!in) throw InputError(path_ + ": --resume needs the journal of the run to resume");
-    JournalContents c = ParseJournal(in, path_, fingerprint);
-    records_ = std::move(c.records);
-    torn_ = c.torn;
+    const std::string text = ReadJournalFile(path_);
+    // A run killed before its header line was complete recorded nothing: it starts afresh
+    // (robust tuning's later rounds create their journal when the round begins).
+    const std::string header = HeaderLine(fingerprint);
+    if (text.find('\n') == std::string::npos && header.compare(0, text.size(), text) == 0) {
+      resume = false;
+    } else {
+      std::istringstream in(text);
+      JournalContents c = ParseJournal(in, path_, fingerprint);
+      records_ = std::move(c.records);
+      torn_ = c.torn;
+      torn_end = text.back() != '\n';
+    }
   }
   // A new journal truncates the old file, a resumed one is appended to; a symbolic link at
   // the name is refused (O_NOFOLLOW: ELOOP), never written through.
@@ -177,12 +227,12 @@ JsonlJournal::JsonlJournal(std::string path, bool resume, const std::string& fin
   }
   try {
     if (!resume) {
-      Write(json{{"fingerprint", fingerprint}}.dump() + "\n");
+      Write(HeaderLine(fingerprint) + "\n");
     } else {
       // The marker of this resume; after a torn line it starts on a fresh line, which is what
       // lets the reader accept that line in the middle of the file and nothing else.
       std::string marker = json{{"resumed", records_.size()}}.dump() + "\n";
-      if (EndsTorn(path_)) marker.insert(marker.begin(), '\n');
+      if (torn_end) marker.insert(marker.begin(), '\n');
       Write(marker);
     }
   } catch (...) {

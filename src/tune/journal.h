@@ -14,6 +14,10 @@
 
 namespace quadtune::tune {
 
+/// The journal format this build writes: 2 has a "format" key in the header and a resume
+/// marker line after each resume (1, before it, has neither and is still read).
+inline constexpr int kJournalFormat = 2;
+
 /// What a journal file holds: its records by (start, index), the torn lines skipped.
 struct JournalContents {
   std::map<std::pair<int, int>, EvaluationRecord> records;

@@ -194,9 +194,25 @@ TEST(CheckCertificate, SteadyErrorAboveTheEnvelopeOfACertifiedRunIsInconsistent)
   stranger["refutation"]["runs"][0]["scenario"] = "not_a_scenario";
   const CheckResult r = CheckCertificateJson(stranger.dump());
   EXPECT_FALSE(r.consistent);
-  bool named = false;
-  for (const std::string& m : r.mismatches) named |= m.rfind("refutation.runs[0].scenario", 0) == 0;
+  bool named = false, uncovered = false;
+  for (const std::string& m : r.mismatches) {
+    named |= m.rfind("refutation.runs[0].scenario", 0) == 0;
+    uncovered |= m.find("no run of scenario") != std::string::npos;  // its own scenario now lacks one
+  }
   EXPECT_TRUE(named);
+  EXPECT_TRUE(uncovered);
+  // A run that claims another start than its scenario's (raising V_T0 and V_T_bound together
+  // would loosen both bounds above): inconsistent.
+  nlohmann::json start = nlohmann::json::parse(text);
+  const double v0 = start["refutation"]["runs"][0]["V_T0"].get<double>();
+  start["refutation"]["runs"][0]["V_T0"] = v0 * 10.0;
+  start["refutation"]["runs"][0]["V_T_bound"] =
+      std::max(v0 * 10.0, start["constants"]["mu_2"]["value"].get<double>());
+  bool named_start = false;
+  for (const std::string& m : CheckCertificateJson(start.dump()).mismatches) {
+    named_start |= m.rfind("refutation.runs[0].V_T0", 0) == 0;
+  }
+  EXPECT_TRUE(named_start);
 }
 
 TEST(Verify, RefutationCatchesAFalseDeclaredBound) {

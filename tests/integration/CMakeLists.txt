@@ -43,3 +43,11 @@ if(TARGET quadtune)
   target_compile_definitions(integration_new_airframe_cli_test PRIVATE QUADTUNE_TEST_BIN="$<TARGET_FILE:quadtune>"
     QUADTUNE_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+# quadtune under mpirun (issue 20): only in the MPI build, where mpirun is known.
+if(QUADTUNE_MPI AND TARGET quadtune)
+  quadtune_add_test(integration_mpi_cli_test SOURCES mpi_cli_test.cc
+    LIBS nlohmann_json::nlohmann_json LABELS integration)
+  add_dependencies(integration_mpi_cli_test quadtune)
+  target_compile_definitions(integration_mpi_cli_test PRIVATE QUADTUNE_TEST_BIN="$<TARGET_FILE:quadtune>"
+    QUADTUNE_TEST_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()

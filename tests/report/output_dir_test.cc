@@ -52,7 +52,8 @@ TEST(OwnedNameMatches, OneStarStandsForOneOrMoreCharacters) {
 TEST_F(OutputDirTest, AnEarlierRunsPatternFileIsRefusedAndNamed) {
   Plant("trace_gust.csv");
   try {
-    OutputDir d(dir_.string(), {.owns = {"trace.csv", "trace_*.csv"}, .command = "quadtune stress"});
+    OutputDir d(dir_.string(), {.owns = {"trace.csv"}, .owns_patterns = {"trace_*.csv"},
+                                .command = "quadtune stress"});
     FAIL() << "an earlier run's trace was not noticed";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("trace_gust.csv"), std::string::npos) << e.what();
@@ -67,7 +68,8 @@ TEST_F(OutputDirTest, ForceRemovesStalePatternFilesAtCommitAndNothingElse) {
   Plant("trace_hover.csv");
   Plant("notes.txt");
   {
-    OutputDir d(dir_.string(), {.owns = {"trace.csv", "trace_*.csv"}, .force = true});
+    OutputDir d(dir_.string(),
+                {.owns = {"trace.csv"}, .owns_patterns = {"trace_*.csv"}, .force = true});
     d.Stage("trace_hover.csv", "new\n");
     EXPECT_TRUE(fs::exists(dir_ / "trace_gust.csv"));  // nothing removed before Commit
     d.Commit();
@@ -78,6 +80,26 @@ TEST_F(OutputDirTest, ForceRemovesStalePatternFilesAtCommitAndNothingElse) {
   std::getline(in, line);
   EXPECT_EQ(line, "new");
   EXPECT_TRUE(fs::exists(dir_ / "notes.txt"));
+}
+
+// A name from the user (init --out 'gains*.yaml') is literal: its '*' matches nothing else, so
+// other files are neither an earlier run nor removed under --force (found in review: a pattern
+// there deleted gains_old.yaml).
+TEST_F(OutputDirTest, AStarInALiteralOwnedNameIsJustACharacter) {
+  Plant("gains_old.yaml");
+  {
+    OutputDir d(dir_.string(), {.owns = {"gains*.yaml"}});  // no --force: nothing is in the way
+    d.Stage("gains*.yaml", "K1: [1, 1, 1]\n");
+    d.Commit();
+  }
+  EXPECT_TRUE(fs::exists(dir_ / "gains_old.yaml"));
+  {
+    OutputDir d(dir_.string(), {.owns = {"gains*.yaml"}, .force = true});
+    d.Stage("gains*.yaml", "K1: [2, 2, 2]\n");
+    d.Commit();
+  }
+  EXPECT_TRUE(fs::exists(dir_ / "gains_old.yaml"));
+  EXPECT_TRUE(fs::exists(dir_ / "gains*.yaml"));
 }
 
 // A command that stages a file its policy does not name has a bug: the file would escape the

@@ -346,7 +346,7 @@ TEST(TunerTest, ADamagedJournalIsAnInputErrorNamingItsLine) {
 // run never writes: such a line elsewhere, records before the header, a second header, a
 // second record of one evaluation.
 TEST(TunerTest, TheJournalReaderAcceptsOnlyWhatARunAndItsKillsCanLeave) {
-  const std::string head = "{\"fingerprint\":\"f\"}\n";
+  const std::string head = "{\"fingerprint\":\"f\",\"format\":2}\n";
   auto record = [](int index) {
     return "{\"start\":0,\"index\":" + std::to_string(index) +
            ",\"stage\":0,\"u\":[0.5],\"cost\":1,\"constraints\":[],\"feasible\":true,"
@@ -382,6 +382,14 @@ TEST(TunerTest, TheJournalReaderAcceptsOnlyWhatARunAndItsKillsCanLeave) {
             std::string::npos);
   EXPECT_NE(message("garbage\n" + head).find("j.jsonl:1:"), std::string::npos);
   EXPECT_NE(message(head + "{\"resumed\":-1}\n").find("j.jsonl:2: resumed"), std::string::npos);
+  // A resume whose own marker was cut (a full disk): both cut lines end at a marker or the end.
+  EXPECT_EQ(read(head + record(0) + torn + "{\"resu\n{\"resumed\":1}\n" + record(1)).torn, 2);
+  // A journal of the format before markers (no "format" in its header) skips cut lines
+  // anywhere, as its writer expected; a format this build does not know is refused.
+  const std::string v1 = "{\"fingerprint\":\"f\"}\n";
+  EXPECT_EQ(read(v1 + record(0) + torn + record(1)).records.size(), 2u);
+  EXPECT_NE(message("{\"fingerprint\":\"f\",\"format\":9}\n").find("j.jsonl:1: format"),
+            std::string::npos);
 }
 
 // Two kills and two resumes end with the uninterrupted run's result, and the journal the
@@ -408,18 +416,45 @@ TEST(TunerTest, TwoKillsAndTwoResumesGiveTheUninterruptedResult) {
     calls = 0;
     stop = false;
     stop_after = 60;
-    JsonlJournal journal(path, leg > 0, "test");
-    EXPECT_TRUE(Tune(f, Box(2, -2, 2), x0, o, &journal, &stop, nullptr).interrupted);
+    {
+      JsonlJournal journal(path, leg > 0, "test");
+      EXPECT_TRUE(Tune(f, Box(2, -2, 2), x0, o, &journal, &stop, nullptr).interrupted);
+    }
+    tear();  // each leg ends as a kill leaves it: its last line cut
   }
-  tear();
   calls = 0;
   stop = false;
   stop_after = -1;
   JsonlJournal journal(path, true, "test");
-  EXPECT_EQ(journal.torn_lines(), 1);
+  EXPECT_EQ(journal.torn_lines(), 2);  // the first cut line, now mid-file, and the last
   const TuneSummary resumed = Tune(f, Box(2, -2, 2), x0, o, &journal, &stop, nullptr);
   EXPECT_EQ(resumed.best_u, reference.best_u);
   EXPECT_EQ(resumed.evaluations, reference.evaluations);
+  // The file the writer left, two kills and three legs in, is one the strict reader takes.
+  std::ifstream in(path);
+  const JournalContents c = ParseJournal(in, path, "test");
+  EXPECT_EQ(static_cast<int>(c.records.size()), reference.evaluations);
+  EXPECT_EQ(c.torn, 2);
+  std::filesystem::remove_all(dir);
+}
+
+// A run killed before its header line was complete recorded nothing: --resume starts it
+// afresh instead of refusing it (robust tuning creates a round's journal as the round begins).
+TEST(TunerTest, ResumingAJournalWithoutACompleteHeaderStartsAfresh) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("quadtune_noheader_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "journal.jsonl").string();
+  for (const std::string& text : {std::string(), std::string("{\"fingerprint\":\"te")}) {
+    std::ofstream(path, std::ios::trunc) << text;
+    JsonlJournal journal(path, true, "test");
+    EXPECT_EQ(journal.torn_lines(), 0);
+    std::ifstream in(path);
+    EXPECT_TRUE(ParseJournal(in, path, "test").header) << "'" << text << "'";
+  }
+  // A file that is not a journal's beginning is still refused.
+  std::ofstream(path, std::ios::trunc) << "{\"fingerprint\":\"other";
+  EXPECT_THROW(JsonlJournal(path, true, "test"), InputError);
   std::filesystem::remove_all(dir);
 }
 
@@ -440,6 +475,9 @@ TEST(TunerTest, AHardLinkOrAFifoAtTheJournalsNameIsRefused) {
   EXPECT_EQ(line, "precious");
   ASSERT_EQ(::mkfifo((dir / "fifo.jsonl").c_str(), 0600), 0);
   EXPECT_THROW(JsonlJournal((dir / "fifo.jsonl").string(), false, "test"), InputError);
+  // Nor does --resume block reading one (found in review: it hung in the reader).
+  EXPECT_THROW(JsonlJournal((dir / "fifo.jsonl").string(), true, "test"), InputError);
+  EXPECT_THROW(JsonlJournal((dir / "journal.jsonl").string(), true, "test"), InputError);
   std::filesystem::remove_all(dir);
 }
 

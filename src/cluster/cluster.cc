@@ -1,0 +1,138 @@
+#include "cluster/cluster.h"
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <climits>
+#include <cstdio>
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
+
+#include "common/errors.h"
+
+#ifdef QUADTUNE_HAVE_MPI
+#include <mpi.h>
+#endif
+
+namespace quadtune::cluster {
+
+namespace {
+int g_rank = 0;
+int g_size = 1;
+#ifdef QUADTUNE_HAVE_MPI
+bool g_started = false;  // this Session called MPI_Init_thread (so it calls MPI_Finalize)
+#endif
+}  // namespace
+
+#ifdef QUADTUNE_HAVE_MPI
+namespace {
+/// Whether a launcher started this process as part of a job: mpirun (Open MPI), srun with PMIx
+/// or PMI-2, or MPICH's hydra each set one of these. A process started otherwise stays a plain
+/// process: MPI's singleton start costs about 0.35 s and is of no use to a job of one.
+bool LaunchedAsPartOfAJob() {
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE"}) {
+    if (std::getenv(v) != nullptr) return true;
+  }
+  return false;
+}
+}  // namespace
+#endif
+
+Session::Session(int* argc, char*** argv) {
+#ifdef QUADTUNE_HAVE_MPI
+  if (!LaunchedAsPartOfAJob()) return;
+  int initialised = 0;
+  MPI_Initialized(&initialised);
+  if (!initialised) {
+    int provided = 0;
+    MPI_Init_thread(argc, argv, MPI_THREAD_FUNNELED, &provided);
+    g_started = true;
+  }
+  MPI_Comm_rank(MPI_COMM_WORLD, &g_rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &g_size);
+#else
+  (void)argc;
+  (void)argv;
+#endif
+}
+
+Session::~Session() {
+#ifdef QUADTUNE_HAVE_MPI
+  int finalised = 0;
+  MPI_Finalized(&finalised);
+  if (g_started && !finalised) MPI_Finalize();
+#endif
+}
+
+bool Built() {
+#ifdef QUADTUNE_HAVE_MPI
+  return true;
+#else
+  return false;
+#endif
+}
+
+int Rank() { return g_rank; }
+int Size() { return g_size; }
+
+long long BlockBegin(long long n, int rank, int size) {
+  const long long q = n / size, r = n % size;
+  return static_cast<long long>(rank) * q + std::min<long long>(rank, r);
+}
+
+bool AllAgree(bool mine) {
+#ifdef QUADTUNE_HAVE_MPI
+  if (g_size > 1) {
+    int in = mine ? 1 : 0, out = 0;
+    MPI_Allreduce(&in, &out, 1, MPI_INT, MPI_LAND, MPI_COMM_WORLD);
+    return out != 0;
+  }
+#endif
+  return mine;
+}
+
+void AbortJob(const std::string& message, int code) {
+  std::fprintf(stderr, "quadtune (rank %d of %d): %s; the job is aborted\n", g_rank, g_size,
+               message.c_str());
+  std::fflush(stderr);
+#ifdef QUADTUNE_HAVE_MPI
+  if (g_size > 1) MPI_Abort(MPI_COMM_WORLD, code);
+#endif
+  std::_Exit(code);
+}
+
+void FaultPoint() {
+  const char* kill_rank = std::getenv("QUADTUNE_FAULT_KILL_RANK");
+  if (kill_rank != nullptr && std::to_string(g_rank) == kill_rank) ::kill(::getpid(), SIGKILL);
+}
+
+std::vector<double> AllGatherBlocks(const std::vector<double>& mine, long long n, int per_item) {
+  if (g_size == 1) return mine;
+#ifdef QUADTUNE_HAVE_MPI
+  if (n * per_item > INT_MAX) {
+    throw InputError("cluster: " + std::to_string(n) + " items of " + std::to_string(per_item) +
+                     " values exceed one MPI message (2^31 - 1 values)");
+  }
+  std::vector<int> counts(static_cast<std::size_t>(g_size)), displs(static_cast<std::size_t>(g_size));
+  for (int r = 0; r < g_size; ++r) {
+    const long long b = BlockBegin(n, r, g_size), e = BlockBegin(n, r + 1, g_size);
+    counts[static_cast<std::size_t>(r)] = static_cast<int>((e - b) * per_item);
+    displs[static_cast<std::size_t>(r)] = static_cast<int>(b * per_item);
+  }
+  if (static_cast<long long>(mine.size()) != counts[static_cast<std::size_t>(g_rank)]) {
+    throw std::logic_error("cluster: a rank passed " + std::to_string(mine.size()) +
+                           " values for a block of " +
+                           std::to_string(counts[static_cast<std::size_t>(g_rank)]));
+  }
+  std::vector<double> all(static_cast<std::size_t>(n * per_item));
+  MPI_Allgatherv(mine.data(), static_cast<int>(mine.size()), MPI_DOUBLE, all.data(), counts.data(),
+                 displs.data(), MPI_DOUBLE, MPI_COMM_WORLD);
+  return all;
+#else
+  return mine;
+#endif
+}
+
+}  // namespace quadtune::cluster

@@ -1,0 +1,63 @@
+// The job a process belongs to: one process (a plain build, or any build not started by
+// mpirun/srun), or rank r of an MPI job of n processes. MPI stays inside cluster.cc: nothing
+// else includes it, and a build without QUADTUNE_MPI has no MPI at all (every rank is 0 of 1).
+//
+// The model (docs/cluster.md): every rank reads the same inputs and runs the same code, so it
+// holds the same state; independent work items (the members of a class guarantee) are split in
+// contiguous blocks, each item computed from (seed, index) alone, and the results are gathered
+// in index order. Results are then the same bytes on every rank and for any number of ranks;
+// rank 0 alone prints and writes files.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace quadtune::cluster {
+
+/// Starts MPI when the build has it (MPI_Init_thread, MPI_THREAD_FUNNELED: OpenMP threads run
+/// inside a rank, only the main thread communicates) and ends it on destruction. One per
+/// process, made first in main(). In a build without MPI it does nothing.
+class Session {
+ public:
+  Session(int* argc, char*** argv);
+  ~Session();
+  Session(const Session&) = delete;
+  Session& operator=(const Session&) = delete;
+};
+
+/// Whether quadtune was built with MPI (QUADTUNE_MPI=ON).
+[[nodiscard]] bool Built();
+/// This process's rank in the job, in [0, Size()).
+[[nodiscard]] int Rank();
+/// Processes in the job (1 without MPI or outside mpirun).
+[[nodiscard]] int Size();
+/// Rank 0: the process that prints and writes.
+[[nodiscard]] inline bool IsWriter() { return Rank() == 0; }
+
+/// First item of `rank`'s block when `n` items are split over `size` ranks in contiguous
+/// blocks whose lengths differ by at most one (the first n % size blocks are one longer).
+/// Rank r owns [BlockBegin(n, r, size), BlockBegin(n, r + 1, size)).
+[[nodiscard]] long long BlockBegin(long long n, int rank, int size);
+
+/// Every rank passes the values of its own block of `n` items (`per_item` doubles per item, in
+/// index order); every rank receives all n * per_item values in index order, bit for bit. With
+/// one rank it returns `mine`. InputError if the total exceeds what one MPI message can count.
+[[nodiscard]] std::vector<double> AllGatherBlocks(const std::vector<double>& mine, long long n,
+                                                  int per_item);
+
+/// Whether every rank passes true (a logical AND over the job; `mine` with one rank). Every
+/// rank must call it at the same point: it is how rank 0 tells the others that a check only it
+/// makes (its output directory) failed before the distributed work begins.
+[[nodiscard]] bool AllAgree(bool mine);
+
+/// Ends the whole job at once (MPI_Abort with `code`) after printing `message` on this rank's
+/// stderr: the end of a failure inside distributed work, where the other ranks would wait for
+/// this one forever. Without MPI, or with one rank, it exits the process with `code`.
+[[noreturn]] void AbortJob(const std::string& message, int code);
+
+/// The test hook of docs/cluster.md: when the environment sets QUADTUNE_FAULT_KILL_RANK to this
+/// process's rank, the process kills itself (SIGKILL) here, as a crashed node would. Called
+/// where a distributed loop has done its work and is about to communicate.
+void FaultPoint();
+
+}  // namespace quadtune::cluster
