@@ -4,8 +4,15 @@
 // output directory) ends every rank at once; bad input is said once; a rank that dies ends the
 // job and nothing is written. This machine has 2 cores: 3 ranks are oversubscribed (correctness
 // only; speed is in tests/bench).
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
+#include <thread>
 #include <string>
 #include <vector>
 
@@ -139,6 +146,74 @@ TEST(MpiCli, ARankThatDiesEndsTheJobAndNothingIsWritten) {
   EXPECT_NE(r.exit_code, 124) << "the job hung: " << r.Describe();
   EXPECT_FALSE(fs::exists(run / "o" / "guarantee.json"));
   EXPECT_FALSE(fs::exists(run / "o" / "worst.yaml"));
+}
+
+/// Starts `command` (a shell command line) as a child, waits until `journal` holds more than
+/// `lines` lines, and sends `signal` to it; returns once it has ended. False if it finished first.
+bool InterruptOnceJournaled(const std::string& command, const fs::path& journal, int lines, int signal) {
+  const pid_t pid = ::fork();
+  if (pid < 0) return false;
+  if (pid == 0) {
+    ::execl("/bin/sh", "sh", "-c", ("exec " + command + " >/dev/null 2>&1").c_str(),
+            static_cast<char*>(nullptr));
+    std::_Exit(127);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (std::chrono::steady_clock::now() < deadline) {
+    std::ifstream in(journal);
+    int n = 0;
+    for (std::string l; std::getline(in, l);) ++n;
+    if (n > lines) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ::kill(pid, signal);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return !(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+}
+
+json UntimedTune(const fs::path& file) {
+  json j = json::parse(ReadText(file));
+  for (const char* k : {"wall_seconds", "cpu_seconds", "threads", "replayed_from_journal"}) j.erase(k);
+  return j;
+}
+
+// The journal is the same file whether rank 0 of a job or a plain process wrote it: a tune
+// started under mpirun and cancelled (SIGTERM to mpirun, as scancel does) resumes without MPI
+// to the uninterrupted result, and a plain run killed resumes under mpirun to it too.
+TEST(MpiCli, ATuneResumesAcrossTheMpiAndThePlainRun) {
+  TempDir ref, a, b, cap;
+  ASSERT_EQ(RunQuadtune({"tune", "problems/smoke.yaml", "--quiet", "--no-report", "--threads", "1",
+                         "--out", (ref / "o").string()},
+                        cap.path())
+                .exit_code,
+            0);
+  const json reference = UntimedTune(ref / "o" / "tune.json");
+  const int total = reference["evaluations"].get<int>();
+  const std::string args = " tune problems/smoke.yaml --quiet --no-report --threads 1 --out ";
+  const std::string mpirun = ShellQuote(QUADTUNE_TEST_MPIEXEC) +
+                             " --allow-run-as-root --oversubscribe -np 2 " + ShellQuote(QuadtuneBinary());
+  ASSERT_TRUE(InterruptOnceJournaled(mpirun + args + ShellQuote((a / "o").string()),
+                                     a / "o" / "journal.jsonl", total / 3, SIGTERM))
+      << "the MPI run finished before it was cancelled";
+  // (mpirun passes the cancel on to rank 0 as an interrupt: the run stops at its next
+  // evaluation and exits 130 with what it has, or dies; either way --resume continues it.)
+  ASSERT_EQ(RunQuadtune({"tune", "problems/smoke.yaml", "--quiet", "--no-report", "--threads", "1",
+                         "--resume", "--out", (a / "o").string()},
+                        cap.path())
+                .exit_code,
+            0);
+  EXPECT_EQ(UntimedTune(a / "o" / "tune.json"), reference);
+  EXPECT_GT(json::parse(ReadText(a / "o" / "tune.json"))["replayed_from_journal"].get<int>(), 0);
+  ASSERT_TRUE(InterruptOnceJournaled(ShellQuote(QuadtuneBinary()) + args + ShellQuote((b / "o").string()),
+                                     b / "o" / "journal.jsonl", total / 3, SIGKILL))
+      << "the plain run finished before it was killed";
+  const ProcessResult r = Mpirun(2, {"tune", "problems/smoke.yaml", "--quiet", "--no-report", "--threads",
+                                     "1", "--resume", "--out", (b / "o").string()},
+                                 cap.path());
+  ASSERT_EQ(r.exit_code, 0) << r.Describe();
+  EXPECT_EQ(UntimedTune(b / "o" / "tune.json"), reference);
+  EXPECT_GT(json::parse(ReadText(b / "o" / "tune.json"))["replayed_from_journal"].get<int>(), 0);
 }
 
 }  // namespace
