@@ -108,12 +108,15 @@ GuaranteeResult RunGuarantee(const GuaranteeInput& in) {
   } else {
     // A failure inside one rank's block would leave the others waiting for its outcomes: it
     // ends the job, with its message (cluster::AbortJob).
+    const auto b0 = std::chrono::steady_clock::now();
     try {
       run_block();
     } catch (const std::exception& e) {
       cluster::AbortJob(e.what(), 2);
     }
     cluster::FaultPoint();
+    const auto b1 = std::chrono::steady_clock::now();
+    r.block_seconds = std::chrono::duration<double>(b1 - b0).count();
     // Per member: its margins, then the binding requirement (an index, exact in a double).
     const int per = static_cast<int>(requirements.size()) + 1;
     std::vector<double> mine;
@@ -123,7 +126,13 @@ GuaranteeResult RunGuarantee(const GuaranteeInput& in) {
       mine.insert(mine.end(), m.margins.begin(), m.margins.end());
       mine.push_back(static_cast<double>(m.binding));
     }
+    cluster::Barrier();  // the wait for the slowest block, timed apart from the message
+    const auto b2 = std::chrono::steady_clock::now();
+    r.wait_seconds = std::chrono::duration<double>(b2 - b1).count();
     const std::vector<double> all = cluster::AllGatherBlocks(mine, r.n, per);
+    r.gather_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - b2).count();
+    r.gather_bytes = static_cast<long long>(all.size() * sizeof(double));
     for (long long i = 0; i < r.n; ++i) {
       GuaranteeMember& m = r.members[static_cast<std::size_t>(i)];
       const auto* v = all.data() + i * per;

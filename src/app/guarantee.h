@@ -47,6 +47,11 @@ struct GuaranteeResult {
   std::vector<std::string> assumptions;
   int threads = 1;
   double wall_seconds = 0.0;
+  /// In an MPI job (else 0), wall-clock seconds on this rank: its block of members, the wait
+  /// for the slowest rank, and the gather of every rank's outcomes (one MPI_Allgatherv of
+  /// gather_bytes). Printed, not written (they are timings).
+  double block_seconds = 0.0, wait_seconds = 0.0, gather_seconds = 0.0;
+  long long gather_bytes = 0;
 };
 
 /// Refuses (InputError, nothing run) a class without parameters, options out of range, or an

@@ -93,6 +93,13 @@ int RunGuaranteeCommand(GuaranteeArgs a, Context& ctx) {
   ctx.out << "quadtune guarantee " << in.problem.name << ": " << r.n << " members, "
           << (cluster::Size() > 1 ? std::to_string(cluster::Size()) + " ranks x " : std::string())
           << r.threads << " threads, " << r.wall_seconds << " s\n  " << r.statement << "\n";
+  if (cluster::Size() > 1) {
+    std::snprintf(buf, sizeof buf,
+                  "  MPI: rank 0's block of members %.6g s, wait for the slowest block %.6g s, "
+                  "gather of all outcomes %.6g s (%lld bytes)\n",
+                  r.block_seconds, r.wait_seconds, r.gather_seconds, r.gather_bytes);
+    ctx.out << buf;
+  }
   std::snprintf(buf, sizeof buf, "  smallest margin %.6g at member %lld (%s)\n", worst.margin,
                 worst.index, r.requirements[static_cast<std::size_t>(worst.binding)].name.c_str());
   ctx.out << buf;

@@ -82,6 +82,12 @@ long long BlockBegin(long long n, int rank, int size) {
   return static_cast<long long>(rank) * q + std::min<long long>(rank, r);
 }
 
+void Barrier() {
+#ifdef QUADTUNE_HAVE_MPI
+  if (g_size > 1) MPI_Barrier(MPI_COMM_WORLD);
+#endif
+}
+
 bool AllAgree(bool mine) {
 #ifdef QUADTUNE_HAVE_MPI
   if (g_size > 1) {

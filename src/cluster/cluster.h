@@ -45,6 +45,10 @@ class Session {
 [[nodiscard]] std::vector<double> AllGatherBlocks(const std::vector<double>& mine, long long n,
                                                   int per_item);
 
+/// Waits until every rank has arrived (MPI_Barrier; nothing with one rank). Used to time a
+/// gather apart from the wait for the slowest rank.
+void Barrier();
+
 /// Whether every rank passes true (a logical AND over the job; `mine` with one rank). Every
 /// rank must call it at the same point: it is how rank 0 tells the others that a check only it
 /// makes (its output directory) failed before the distributed work begins.
