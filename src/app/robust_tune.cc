@@ -6,6 +6,7 @@
 #include "app/json_util.h"
 
 #include "app/run_support.h"
+#include "cluster/cluster.h"
 #include "common/random.h"
 #include "tune/journal.h"
 #include "tune/problem_objective.h"
@@ -76,6 +77,9 @@ RobustTuneResult RunRobustTune(const RobustTuneInput& in, const std::atomic<bool
     // A run killed before this round began has no journal for it yet: the round then starts
     // afresh (round 0's journal must exist, as for any resumed tune).
     const std::string journal_path = in.journal_dir + "/" + journal_name;
+    // In an MPI job every rank must see the same answer: none has created this round's file
+    // before all have looked (rank 0 creates it inside JsonlJournal, after its own barrier).
+    cluster::Barrier();
     const bool resume_round = in.resume && (round == 0 || std::filesystem::exists(journal_path));
     tune::JsonlJournal journal(journal_path, resume_round,
                                Fingerprint(in.fingerprint + "|round " + std::to_string(round) +

@@ -42,6 +42,21 @@ std::optional<std::uint64_t> ParseSeed(const std::string& text) {
   return static_cast<std::uint64_t>(v);
 }
 
+void TakeRunDirectory(std::optional<report::OutputDir>* dir, const std::string& path,
+                      report::OutputPolicy policy) {
+  if (cluster::IsWriter()) {
+    try {
+      dir->emplace(path, std::move(policy));
+    } catch (...) {
+      (void)cluster::AllAgree(false);
+      throw;
+    }
+  }
+  if (!cluster::AllAgree(true)) {
+    throw InputError(path + ": rank 0 of the MPI job refused the output directory");
+  }
+}
+
 problem::Problem LoadProblemWithGains(const std::string& problem_file,
                                       const std::string& gains_file) {
   problem::Problem p = problem::LoadProblemFile(problem_file);
@@ -255,8 +270,8 @@ int RunCli(int argc, const char* const* argv, std::ostream& out, std::ostream& e
   if (cluster::Size() > 1 && !ctx.distributed) {
     if (!writer) return kExitOk;
     ctx.err << "quadtune: this command runs on rank 0 alone; the other " << cluster::Size() - 1
-            << " ranks of the MPI job have nothing to do (distributed: guarantee; "
-               "docs/cluster.md)\n";
+            << " ranks of the MPI job have nothing to do (distributed: guarantee, tune, "
+               "stress; docs/cluster.md)\n";
   }
   try {
     return ctx.action ? ctx.action() : kExitBadInput;

@@ -11,6 +11,7 @@
 #include "certify/certificate.h"
 #include "cli/cli.h"
 #include "problem/problem.h"
+#include "report/output_dir.h"
 
 namespace CLI {
 class App;
@@ -45,6 +46,13 @@ void AddParetoCommand(CLI::App& app, Context& ctx);
 /// lyapunov.csv: V_T(t) and ||p - p_r||(t) of the certificate's refutation runs (for the
 /// report's V_T figure), at most 2000 rows per run, each the largest values of its stretch.
 std::string LyapunovCsv(const certify::Certificate& cert);
+
+/// Takes the run directory into `*dir` on rank 0 (all of OutputDir's checks, before the work)
+/// and tells the other ranks of an MPI job whether it could (cluster::AllAgree), so that a
+/// refusal ends every rank at once. Rank 0 rethrows its refusal; the others, which leave
+/// `*dir` empty, throw an InputError that says rank 0 refused (its stderr is silent there).
+void TakeRunDirectory(std::optional<report::OutputDir>* dir, const std::string& path,
+                      report::OutputPolicy policy);
 
 /// Adds `--no-report` to a command that writes a run directory.
 void AddNoReportFlag(CLI::App* cmd, bool* no_report);

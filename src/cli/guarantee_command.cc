@@ -45,25 +45,18 @@ int RunGuaranteeCommand(GuaranteeArgs a, Context& ctx) {
   // The members are distributed over the ranks of an MPI job (docs/cluster.md); rank 0 alone
   // takes the directory, writes and prints. Its directory checks come before the work, and the
   // other ranks learn of a refusal before they start.
-  if (!cluster::IsWriter()) {
-    if (!cluster::AllAgree(true)) return kExitBadInput;
+  std::optional<report::OutputDir> taken;
+  TakeRunDirectory(&taken, a.out_dir,
+                   {.owns = {"guarantee.json", "worst.yaml", "metrics.json", "nominal.yaml",
+                             "trace.csv"},
+                    .owns_patterns = {"trace_*.csv", "violation_member_*.yaml"},
+                    .force = a.force,
+                    .inputs = {a.problem_file, a.gains_file},
+                    .command = "quadtune guarantee"});
+  if (!cluster::IsWriter()) {  // its share of the members; nothing written or printed
     const app::GuaranteeResult r = app::RunGuarantee(in);
     return r.holds ? kExitOk : kExitNegative;
   }
-  std::optional<report::OutputDir> taken;
-  try {
-    taken.emplace(a.out_dir, report::OutputPolicy{
-                                 .owns = {"guarantee.json", "worst.yaml", "metrics.json",
-                                          "nominal.yaml", "trace.csv"},
-                                 .owns_patterns = {"trace_*.csv", "violation_member_*.yaml"},
-                                 .force = a.force,
-                                 .inputs = {a.problem_file, a.gains_file},
-                                 .command = "quadtune guarantee"});
-  } catch (...) {
-    (void)cluster::AllAgree(false);
-    throw;
-  }
-  (void)cluster::AllAgree(true);
   report::OutputDir& dir = *taken;
   const app::GuaranteeResult r = app::RunGuarantee(in);
   dir.Stage("guarantee.json", app::GuaranteeJson(r));

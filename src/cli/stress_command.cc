@@ -2,12 +2,15 @@
 //                        [--resume] [--quiet] [--no-report]
 // Parses, calls app::RunStress, writes the run directory, prints, sets the exit code.
 #include <cstdio>
+#include <filesystem>
+#include <optional>
 
 #include <CLI/CLI.hpp>
 
 #include "app/stress.h"
 #include "app/work.h"
 #include "cli/commands.h"
+#include "cluster/cluster.h"
 #include "cli/progress.h"
 #include "report/output_dir.h"
 #include "tune/journal.h"
@@ -38,18 +41,26 @@ int RunStressCommand(StressArgs a, Context& ctx) {
                                           std::to_string(members) + " members"),
                         "quadtune stress");
 
-  report::OutputDir dir(a.out_dir, {.owns = {"stress.json", "journal.jsonl", "worst.yaml",
-                                             "metrics.json", "nominal.yaml", "trace.csv"},
-                                    .owns_patterns = {"trace_*.csv"},
-                                    .resume = a.resume,
-                                    .force = a.force,
-                                    .inputs = {a.problem_file, a.gains_file},
-                                    .command = "quadtune stress"});
-  tune::JsonlJournal journal(dir.File("journal.jsonl"), a.resume, fingerprint);
+  // In an MPI job every rank runs the search and rank 0 alone takes the directory and writes
+  // (docs/cluster.md); the search's batches are split over the ranks (tune/tuner.cc).
+  std::optional<report::OutputDir> taken;
+  TakeRunDirectory(&taken, a.out_dir,
+                   {.owns = {"stress.json", "journal.jsonl", "worst.yaml", "metrics.json",
+                             "nominal.yaml", "trace.csv"},
+                    .owns_patterns = {"trace_*.csv"},
+                    .resume = a.resume,
+                    .force = a.force,
+                    .inputs = {a.problem_file, a.gains_file},
+                    .command = "quadtune stress"});
+  const bool quiet = a.quiet || !cluster::IsWriter();
+  tune::JsonlJournal journal((std::filesystem::path(a.out_dir) / "journal.jsonl").string(),
+                             a.resume, fingerprint);
   StopOnSigint sigint;
   const app::StressResult r =
-      app::RunStress(in, &journal, sigint.stop(), ConsoleProgress(a.quiet, "worst margin"));
-  EndConsoleProgress(a.quiet);
+      app::RunStress(in, &journal, sigint.stop(), ConsoleProgress(quiet, "worst margin"));
+  EndConsoleProgress(quiet);
+  if (!cluster::IsWriter()) return r.summary.interrupted ? 130 : kExitOk;
+  report::OutputDir& dir = *taken;
 
   dir.Stage("stress.json", app::StressJson(r));
   dir.Stage("worst.yaml", "# The worst member found by quadtune stress " QUADTUNE_VERSION " on " +
@@ -121,7 +132,10 @@ void AddStressCommand(CLI::App& app, Context& ctx) {
   cmd->add_flag("--quiet", args->quiet, "No progress output");
   AddNoReportFlag(cmd, &args->no_report);
   AddForceFlag(cmd, &args->force);
-  cmd->callback([&ctx, args] { ctx.action = [&ctx, args] { return RunStressCommand(*args, ctx); }; });
+  cmd->callback([&ctx, args] {
+    ctx.distributed = true;  // every rank runs the search; rank 0 writes
+    ctx.action = [&ctx, args] { return RunStressCommand(*args, ctx); };
+  });
 }
 
 }  // namespace quadtune::cli

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <optional>
 #include <sstream>
 
@@ -20,6 +21,7 @@
 #include "app/tuning_setup.h"
 #include "app/work.h"
 #include "cli/commands.h"
+#include "cluster/cluster.h"
 #include "cli/progress.h"
 #include "report/metrics_json.h"
 #include "report/output_dir.h"
@@ -87,12 +89,19 @@ int RunTune(TuneArgs a, Context& ctx) {
   for (int r = 1; p.tuning.robust && r < p.tuning.robust->rounds; ++r) {
     owns.push_back("journal_round" + std::to_string(r) + ".jsonl");  // app/robust_tune.cc
   }
-  report::OutputDir dir(a.out_dir,
-                        {.owns = owns,
-                         .resume = a.resume,
-                         .force = a.force,
-                         .inputs = {a.problem_file, a.gains_file},
-                         .command = "quadtune tune"});
+  // In an MPI job every rank runs the search (each batch of points split over the ranks,
+  // tune/tuner.cc) and rank 0 alone takes the directory and writes (docs/cluster.md).
+  std::optional<report::OutputDir> taken;
+  TakeRunDirectory(&taken, a.out_dir,
+                   {.owns = owns,
+                    .resume = a.resume,
+                    .force = a.force,
+                    .inputs = {a.problem_file, a.gains_file},
+                    .command = "quadtune tune"});
+  const auto out_file = [&a](const std::string& name) {
+    return (std::filesystem::path(a.out_dir) / name).string();
+  };
+  const bool quiet = a.quiet || !cluster::IsWriter();
   std::ostringstream fp;
   fp << problem::SaveProblemString(p) << "seed " << options.seed << " starts " << options.starts;
   for (const auto& s : options.stages) fp << " " << s.algorithm << ":" << s.evaluations;
@@ -104,19 +113,23 @@ int RunTune(TuneArgs a, Context& ctx) {
     if (p.tuning.robust) {
       // Rounds of tune-then-stress over the uncertainty class; the goals below are then judged
       // on the final tuning set (the problem's scenarios and the members added).
-      app::RobustTuneInput in{.problem = &p, .options = options, .journal_dir = dir.path(),
+      app::RobustTuneInput in{.problem = &p, .options = options, .journal_dir = a.out_dir,
                               .resume = a.resume, .fingerprint = fp.str(), .certificate = goal};
-      robust = app::RunRobustTune(in, sigint.stop(), ConsoleProgress(a.quiet, "best"));
+      robust = app::RunRobustTune(in, sigint.stop(), ConsoleProgress(quiet, "best"));
       summary = robust->summary;
       objective.scenarios = robust->scenarios;
       objective.objective.over_scenarios = cost::OverScenarios::kWorst;
     } else {
-      tune::JsonlJournal journal(dir.File("journal.jsonl"), a.resume, app::Fingerprint(fp.str()));
+      tune::JsonlJournal journal(out_file("journal.jsonl"), a.resume, app::Fingerprint(fp.str()));
       summary = tune::Tune(fn, space, x0, options, &journal, sigint.stop(),
-                           ConsoleProgress(a.quiet, "best"));
+                           ConsoleProgress(quiet, "best"));
     }
   }
-  EndConsoleProgress(a.quiet);
+  EndConsoleProgress(quiet);
+  // The other ranks' part ends with the search: what follows (the goals, the certificates,
+  // the files) is rank 0's alone and needs no other rank.
+  if (!cluster::IsWriter()) return summary.interrupted ? 130 : kExitOk;
+  report::OutputDir& dir = *taken;
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
 
@@ -408,7 +421,10 @@ void AddTuneCommand(CLI::App& app, Context& ctx) {
   cmd->add_flag("--quiet", args->quiet, "No progress output");
   AddNoReportFlag(cmd, &args->no_report);
   AddForceFlag(cmd, &args->force);
-  cmd->callback([&ctx, args] { ctx.action = [&ctx, args] { return RunTune(*args, ctx); }; });
+  cmd->callback([&ctx, args] {
+    ctx.distributed = true;  // each batch of points is split over the ranks of an MPI job
+    ctx.action = [&ctx, args] { return RunTune(*args, ctx); };
+  });
 }
 
 }  // namespace quadtune::cli

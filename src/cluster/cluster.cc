@@ -6,7 +6,9 @@
 #include <algorithm>
 #include <climits>
 #include <cstdio>
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -80,6 +82,46 @@ int Size() { return g_size; }
 long long BlockBegin(long long n, int rank, int size) {
   const long long q = n / size, r = n % size;
   return static_cast<long long>(rank) * q + std::min<long long>(rank, r);
+}
+
+std::vector<std::string> AllGatherStrings(const std::vector<std::string>& mine) {
+  if (g_size == 1) return mine;
+#ifdef QUADTUNE_HAVE_MPI
+  // One blob per rank: for each string its length (8 bytes, host order: every rank of a job
+  // runs the same binary on the same kind of machine) and its bytes.
+  std::string blob;
+  for (const std::string& s : mine) {
+    const std::uint64_t n = s.size();
+    blob.append(reinterpret_cast<const char*>(&n), sizeof n);
+    blob += s;
+  }
+  if (blob.size() > static_cast<std::size_t>(INT_MAX)) {
+    throw InputError("cluster: a rank's results exceed one MPI message (2^31 - 1 bytes)");
+  }
+  const int size = static_cast<int>(blob.size());
+  std::vector<int> sizes(static_cast<std::size_t>(g_size)), displs(static_cast<std::size_t>(g_size));
+  MPI_Allgather(&size, 1, MPI_INT, sizes.data(), 1, MPI_INT, MPI_COMM_WORLD);
+  long long total = 0;
+  for (int r = 0; r < g_size; ++r) {
+    displs[static_cast<std::size_t>(r)] = static_cast<int>(total);
+    total += sizes[static_cast<std::size_t>(r)];
+  }
+  if (total > INT_MAX) throw InputError("cluster: the results exceed one MPI message (2^31 - 1 bytes)");
+  std::string all(static_cast<std::size_t>(total), '\0');
+  MPI_Allgatherv(blob.data(), size, MPI_BYTE, all.data(), sizes.data(), displs.data(), MPI_BYTE,
+                 MPI_COMM_WORLD);
+  std::vector<std::string> out;
+  for (std::size_t at = 0; at < all.size();) {
+    std::uint64_t n = 0;
+    std::memcpy(&n, all.data() + at, sizeof n);
+    at += sizeof n;
+    out.emplace_back(all, at, static_cast<std::size_t>(n));
+    at += static_cast<std::size_t>(n);
+  }
+  return out;
+#else
+  return mine;
+#endif
 }
 
 void Barrier() {

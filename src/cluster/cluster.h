@@ -45,6 +45,12 @@ class Session {
 [[nodiscard]] std::vector<double> AllGatherBlocks(const std::vector<double>& mine, long long n,
                                                   int per_item);
 
+/// Every rank passes the byte strings of its own items (any number, its block in index
+/// order); every rank receives all ranks' strings, rank 0's first: index order when the items
+/// were split by BlockBegin. With one rank it returns `mine`. InputError if the total exceeds
+/// what one MPI message can count (2^31 - 1 bytes).
+[[nodiscard]] std::vector<std::string> AllGatherStrings(const std::vector<std::string>& mine);
+
 /// Waits until every rank has arrived (MPI_Barrier; nothing with one rank). Used to time a
 /// gather apart from the wait for the slowest rank.
 void Barrier();

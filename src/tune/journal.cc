@@ -7,11 +7,14 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <exception>
 #include <fstream>
 #include <limits>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
+
+#include "cluster/cluster.h"
 
 namespace quadtune::tune {
 
@@ -182,22 +185,56 @@ JournalContents ParseJournal(std::istream& in, const std::string& path, const st
 
 JsonlJournal::JsonlJournal(std::string path, bool resume, const std::string& fingerprint)
     : path_(std::move(path)) {
+  // In an MPI job every rank reads the journal (each replays the same records, as it runs the
+  // same search) and rank 0 alone writes it, after every rank has read it; a failure on any
+  // rank reaches all of them (cluster::AllAgree) instead of leaving some waiting.
+  const bool job = cluster::Size() > 1;
   bool torn_end = false;
-  if (resume) {
+  std::exception_ptr failure;
+  try {
+    ReadForResume(fingerprint, &resume, &torn_end);
+  } catch (...) {
+    if (!job) throw;
+    failure = std::current_exception();
+  }
+  if (job && !cluster::AllAgree(failure == nullptr)) {
+    if (failure) std::rethrow_exception(failure);
+    throw InputError(path_ + ": another rank of the job could not read the journal");
+  }
+  if (!cluster::IsWriter()) {
+    if (!cluster::AllAgree(true)) {
+      throw InputError(path_ + ": rank 0 of the job could not open the journal for writing");
+    }
+    return;  // replays only; Record does nothing here
+  }
+  try {
+    OpenForWriting(fingerprint, resume, torn_end);
+  } catch (...) {
+    if (job) (void)cluster::AllAgree(false);
+    throw;
+  }
+  if (job) (void)cluster::AllAgree(true);
+}
+
+void JsonlJournal::ReadForResume(const std::string& fingerprint, bool* resume, bool* torn_end) {
+  if (*resume) {
     const std::string text = ReadJournalFile(path_);
     // A run killed before its header line was complete recorded nothing: it starts afresh
     // (robust tuning's later rounds create their journal when the round begins).
     const std::string header = HeaderLine(fingerprint);
     if (text.find('\n') == std::string::npos && header.compare(0, text.size(), text) == 0) {
-      resume = false;
+      *resume = false;
     } else {
       std::istringstream in(text);
       JournalContents c = ParseJournal(in, path_, fingerprint);
       records_ = std::move(c.records);
       torn_ = c.torn;
-      torn_end = text.back() != '\n';
+      *torn_end = text.back() != '\n';
     }
   }
+}
+
+void JsonlJournal::OpenForWriting(const std::string& fingerprint, bool resume, bool torn_end) {
   // A new journal truncates the old file, a resumed one is appended to; a symbolic link at
   // the name is refused (O_NOFOLLOW: ELOOP), never written through.
   // O_NONBLOCK: a FIFO at the name fails (ENXIO) instead of blocking the open forever.
@@ -275,6 +312,7 @@ std::optional<Evaluation> JsonlJournal::Replay(int start, int index, const Eigen
 }
 
 void JsonlJournal::Record(const EvaluationRecord& r) {
+  if (file_ == nullptr) return;  // another rank than 0 of an MPI job: rank 0 writes
   json j;
   j["start"] = r.start;
   j["index"] = r.index;

@@ -38,7 +38,9 @@ class JsonlJournal final : public EvaluationLog {
  public:
   /// Opens `path` for appending. With `resume`, first reads the records already there (the
   /// file must exist); without, the file is truncated. `fingerprint` identifies the run (problem,
-  /// seed, stages); resuming a journal with another fingerprint is an InputError.
+  /// seed, stages); resuming a journal with another fingerprint is an InputError. In an MPI
+  /// job (cluster.h) every rank must construct it at the same point: all ranks read it, and
+  /// rank 0 alone writes it, once all have read it.
   JsonlJournal(std::string path, bool resume, const std::string& fingerprint);
   ~JsonlJournal() override;
   JsonlJournal(const JsonlJournal&) = delete;
@@ -53,6 +55,10 @@ class JsonlJournal final : public EvaluationLog {
 
  private:
   void Write(const std::string& text);  ///< Checked write + flush; throws InputError.
+  /// With *resume, reads the records; a journal without a complete header sets *resume false.
+  void ReadForResume(const std::string& fingerprint, bool* resume, bool* torn_end);
+  /// Opens the file (new or appended) and writes its header or this resume's marker.
+  void OpenForWriting(const std::string& fingerprint, bool resume, bool torn_end);
 
   std::string path_;
   std::FILE* file_ = nullptr;

@@ -4,13 +4,18 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <exception>
 #include <map>
 #include <mutex>
+#include <string>
+#include <stdexcept>
 
 #include <ceres/ceres.h>
 #include <nlopt.hpp>
 
+#include "cluster/cluster.h"
 #include "common/random.h"
 #include "tune/cmaes.h"
 #include "tune/parallel.h"
@@ -84,6 +89,59 @@ struct Shared {
   double best = std::numeric_limits<double>::infinity();
 };
 
+/// An Evaluation as bytes, every double bit for bit (NaN and infinities included), for the
+/// gather of a batch over the ranks of an MPI job; UnpackEvaluation reverses it.
+std::string PackEvaluation(const Evaluation& e) {
+  std::string out;
+  auto put = [&out](const void* p, std::size_t n) { out.append(static_cast<const char*>(p), n); };
+  auto vec = [&](const std::vector<double>& v) {
+    const std::uint64_t n = v.size();
+    put(&n, sizeof n);
+    put(v.data(), n * sizeof(double));
+  };
+  put(&e.cost, sizeof e.cost);
+  const char feasible = e.feasible ? 1 : 0;
+  put(&feasible, 1);
+  vec(e.constraints);
+  vec(e.residuals);
+  vec(e.pareto);
+  vec(e.terms);
+  const std::uint64_t n = e.detail.size();
+  put(&n, sizeof n);
+  out += e.detail;
+  return out;
+}
+
+Evaluation UnpackEvaluation(const std::string& in) {
+  Evaluation e;
+  std::size_t at = 0;
+  auto get = [&](void* p, std::size_t n) {
+    if (at + n > in.size()) throw std::logic_error("tune: a gathered evaluation is cut short");
+    std::memcpy(p, in.data() + at, n);
+    at += n;
+  };
+  auto vec = [&](std::vector<double>* v) {
+    std::uint64_t n = 0;
+    get(&n, sizeof n);
+    if (n > in.size()) throw std::logic_error("tune: a gathered evaluation is damaged");
+    v->resize(static_cast<std::size_t>(n));
+    get(v->data(), static_cast<std::size_t>(n) * sizeof(double));
+  };
+  get(&e.cost, sizeof e.cost);
+  char feasible = 0;
+  get(&feasible, 1);
+  e.feasible = feasible != 0;
+  vec(&e.constraints);
+  vec(&e.residuals);
+  vec(&e.pareto);
+  vec(&e.terms);
+  std::uint64_t n = 0;
+  get(&n, sizeof n);
+  if (at + n != in.size()) throw std::logic_error("tune: a gathered evaluation is damaged");
+  e.detail.assign(in, at, static_cast<std::size_t>(n));
+  return e;
+}
+
 /// One start's sequential state. Every evaluation goes through Evaluate().
 class StartContext {
  public:
@@ -130,12 +188,38 @@ class StartContext {
     for (int k = 0; k < m; ++k)
       if (!got[static_cast<std::size_t>(k)]) todo.push_back(k);
     std::vector<Evaluation> fresh(todo.size());
-    const int t = std::min<int>(threads_, static_cast<int>(todo.size()));
+    // In an MPI job the points are split over the ranks (contiguous blocks) and the results
+    // gathered bit for bit (cluster.h): every rank then commits the same evaluations in the
+    // same order, as one process would. The starts run in series there (Tune), so this is the
+    // main thread.
+    const int ranks = cluster::Size();
+    const int n_todo = static_cast<int>(todo.size());
+    const int begin = static_cast<int>(cluster::BlockBegin(n_todo, cluster::Rank(), ranks));
+    const int end = static_cast<int>(cluster::BlockBegin(n_todo, cluster::Rank() + 1, ranks));
+    const int t = std::min<int>(threads_, end - begin);
     // With several points in flight each objective runs its scenarios serially.
-    ParallelFor(static_cast<int>(todo.size()), t, [&](int j) {
-      const auto k = static_cast<std::size_t>(todo[static_cast<std::size_t>(j)]);
-      fresh[static_cast<std::size_t>(j)] = s_->objective(s_->space.ToPhysical(us[k]), parallel_ok_ && t <= 1);
-    });
+    auto run = [&] {
+      ParallelFor(end - begin, t, [&](int j) {
+        const auto k = static_cast<std::size_t>(todo[static_cast<std::size_t>(begin + j)]);
+        fresh[static_cast<std::size_t>(begin + j)] =
+            s_->objective(s_->space.ToPhysical(us[k]), parallel_ok_ && t <= 1);
+      });
+    };
+    if (ranks == 1) {
+      run();
+    } else {
+      try {
+        run();
+      } catch (const std::exception& e) {
+        cluster::AbortJob(e.what(), 2);  // the other ranks would wait for these results
+      }
+      std::vector<std::string> mine;
+      for (int j = begin; j < end; ++j) mine.push_back(PackEvaluation(fresh[static_cast<std::size_t>(j)]));
+      const std::vector<std::string> all = cluster::AllGatherStrings(mine);
+      for (int j = 0; j < n_todo; ++j) {
+        fresh[static_cast<std::size_t>(j)] = UnpackEvaluation(all[static_cast<std::size_t>(j)]);
+      }
+    }
     std::vector<Evaluation> out;
     out.reserve(us.size());
     std::size_t next = 0;
@@ -156,7 +240,10 @@ class StartContext {
     if (!replay && s_->log != nullptr) {
       try {
         s_->log->Record(rec);
-      } catch (const InputError&) {  // a failed journal write: kept, the start stops (as Replay)
+      } catch (const InputError& failed) {  // a failed journal write: kept, the start stops (as Replay)
+        // In an MPI job only rank 0 writes: stopping it alone would leave the others waiting
+        // for its next batch, so the job ends with the reason (what was recorded is kept).
+        if (cluster::Size() > 1) cluster::AbortJob(failed.what(), 2);
         if (error_ == nullptr) error_ = std::current_exception();
         throw;
       }
@@ -616,7 +703,9 @@ TuneSummary Tune(const ObjectiveFn& objective, const SearchSpace& space, const E
   // Parallel over starts when there are several; otherwise the objective may use the threads.
   // Dynamic: starts take unequal time (an adaptive step count per gain set, early stops), so a
   // thread that is done takes the next start. Results do not depend on which thread runs which.
-  const bool parallel_starts = starts > 1 && threads > 1;
+  // In an MPI job the starts run in series on the main thread, each batch split over the
+  // ranks (EvaluateBatch); the results do not depend on it.
+  const bool parallel_starts = starts > 1 && threads > 1 && cluster::Size() == 1;
   // ParallelFor carries an exception out of the parallel region (a journal of another run
   // throws InputError from Replay): the error reaches the caller instead of terminating.
   ParallelFor(starts, parallel_starts ? threads : 1, [&](int i) {

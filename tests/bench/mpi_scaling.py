@@ -149,6 +149,40 @@ def main() -> int:
               f"members per rank at 512 ranks. Not in the model, and not measurable here: "
               f"starting 512 processes (srun's launch grows with the job), every rank reading the "
               f"problem from a shared file system, and nodes slower than this one.\n")
+    tune_path = os.path.join(out, "tune.tsv")
+    if os.path.exists(tune_path):
+        trows = []
+        with open(tune_path) as f:
+            th = f.readline().strip().split("\t")
+            for line in f:
+                trows.append(dict(zip(th, line.rstrip("\n").split("\t"))))
+        md.append("## Tuning under MPI\n")
+        md.append("Wall time from outside (medians), one thread per rank: the default search on "
+                  "problems/quad_450.yaml at --budget 200, whose CMA-ES generations are split over "
+                  "the ranks while its local minimax stage, the initial point and the analysis "
+                  "after the search run on every rank (or rank 0) in full; and robust tuning of "
+                  "tests/data/assure/smoke_class.yaml (3 rounds of tune and stress, about a second "
+                  "of work).\n")
+        md.append("| search | plain | 1 rank | 2 ranks | 4 ranks (oversubscribed) | speed-up at 2 ranks vs plain |")
+        md.append("|---|---|---|---|---|---|")
+        result["tuning"] = {}
+        for what, label in (("default", "default search, 200 evaluations"), ("robust", "robust tuning, smoke class")):
+            cells = {}
+            for ranks in ("plain", "1", "2", "4"):
+                v = [float(r["wall_s"]) for r in trows if r["what"] == what and r["ranks"] == ranks]
+                cells[ranks] = statistics.median(v) if v else float("nan")
+            result["tuning"][what] = cells
+            md.append(f"| {label} | {cells['plain']:.2f} s | {cells['1']:.2f} s | {cells['2']:.2f} s | "
+                      f"{cells['4']:.2f} s | {cells['plain'] / cells['2']:.2f} |")
+        md.append("")
+        md.append("The default search gains less than the guarantee: only the CMA-ES generations are "
+                  "split, and the minimax stage that follows is sequential (every rank runs it, "
+                  "with the same result). Robust tuning of the smoke class is too small to gain: "
+                  "its stress searches are sequential NLopt stages, and mpirun's launch is a good "
+                  "part of a second.\n")
+        with open(os.path.join(report, "scaling.json"), "w") as f:
+            json.dump(result, f, indent=2)
+            f.write("\n")
     md.append("![Speed-up of the guarantee over ranks: measured at 1, 2 and 4, projected to 512]"
               "(scaling.svg)\n")
     with open(os.path.join(report, "scaling.md"), "w") as f:

@@ -37,6 +37,30 @@ for rep in $(seq 1 "$reps"); do
     echo "mpi_scaling.sh: rep $rep, $ranks ranks: $(tail -1 "$log" | cut -f3) s"
   done
 done
+# Tuning: the default search (each CMA-ES generation split over the ranks; the local stage
+# and the analysis after the search are not) and robust tuning of the smoke class (rounds of
+# tune and stress), wall time from outside; TUNE_PROBLEM and ROBUST_PROBLEM override them.
+tune_problem=${TUNE_PROBLEM:-problems/quad_450.yaml}
+robust_problem=${ROBUST_PROBLEM:-tests/data/assure/smoke_class.yaml}
+printf 'what\tranks\trep\twall_s\tevaluations\n' > "$out/tune.tsv"
+for rep in $(seq 1 "$reps"); do
+  for what in default robust; do
+    for ranks in plain 1 2 4; do
+      dir="$out/tune_${what}_$ranks"
+      if [ "$ranks" = plain ]; then cmd=("$bin"); else
+        cmd=("$mpirun" --allow-run-as-root --oversubscribe -np "$ranks" "$bin"); fi
+      if [ "$what" = default ]; then args=(tune "$tune_problem" --budget 200); else
+        args=(tune "$robust_problem"); fi
+      t0=$(date +%s.%N)
+      "${cmd[@]}" "${args[@]}" --threads 1 --quiet --no-report --force --out "$dir" > /dev/null 2>&1 || true
+      t1=$(date +%s.%N)
+      ev=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['evaluations'])" "$dir/tune.json")
+      printf '%s\t%s\t%s\t%s\t%s\n' "$what" "$ranks" "$rep" \
+        "$(python3 -c "import sys; print(float(sys.argv[2]) - float(sys.argv[1]))" "$t0" "$t1")" "$ev" >> "$out/tune.tsv"
+    done
+  done
+done
+
 # mpirun's own cost: launching a job of trivial processes, and its teardown when a process
 # exits non-zero (the guarantee's "not established" is exit 1, and mpirun then aborts the job).
 printf 'ranks\trep\ttrue_s\tfalse_s\n' > "$out/mpirun.tsv"

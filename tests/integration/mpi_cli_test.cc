@@ -97,6 +97,55 @@ TEST(MpiCli, TheGuaranteeGivesThePlainRunsBytesOnOneTwoAndThreeRanks) {
   }
 }
 
+/// A run file without what measures time or the machine.
+json UntimedRun(const fs::path& file) {
+  json j = json::parse(ReadText(file));
+  for (const char* k : {"wall_seconds", "cpu_seconds", "threads"}) j.erase(k);
+  return j;
+}
+
+/// `quadtune ARGS --out DIR` plainly and at 2 and 3 ranks: the same `run_file` (timings aside),
+/// the same bytes of `files`, the same exit code.
+void ExpectSameAcrossRanks(const std::vector<std::string>& args, const std::string& run_file,
+                           const std::vector<std::string>& files) {
+  TempDir plain, cap;
+  std::vector<std::string> with_out = args;
+  with_out.insert(with_out.end(), {"--out", (plain / "o").string()});
+  const ProcessResult ref = RunQuadtune(with_out, cap.path());
+  ASSERT_TRUE(ref.exited) << ref.Describe();
+  ASSERT_LE(ref.exit_code, 1) << ref.Describe();
+  for (int ranks : {2, 3}) {
+    TempDir run;
+    with_out = args;
+    with_out.insert(with_out.end(), {"--out", (run / "o").string()});
+    const ProcessResult r = Mpirun(ranks, with_out, cap.path());
+    ASSERT_TRUE(r.exited) << r.Describe();
+    EXPECT_EQ(r.exit_code, ref.exit_code) << r.Describe();
+    EXPECT_EQ(UntimedRun(run / "o" / run_file), UntimedRun(plain / "o" / run_file)) << ranks << " ranks";
+    for (const std::string& f : files) {
+      EXPECT_EQ(ReadText(run / "o" / f), ReadText(plain / "o" / f)) << f << ", " << ranks << " ranks";
+    }
+  }
+}
+
+// The default search (IPOP-CMA-ES then the minimax stage): each generation's points are split
+// over the ranks and their evaluations gathered bit for bit, so the search takes the plain
+// run's path exactly.
+TEST(MpiCli, TheDefaultSearchGivesThePlainRunsBytesOnTwoAndThreeRanks) {
+  ExpectSameAcrossRanks({"tune", "problems/quad_450.yaml", "--budget", "100", "--threads", "1",
+                         "--quiet", "--no-report"},
+                        "tune.json", {"gains.yaml", "metrics.json", "journal.jsonl"});
+}
+
+// Robust tuning (rounds of tune and stress, a journal per round) and stress (NLopt stages,
+// every rank following the same search) give the plain run's bytes too.
+TEST(MpiCli, RobustTuningAndStressGiveThePlainRunsBytes) {
+  ExpectSameAcrossRanks({"tune", kProblem, "--threads", "1", "--quiet", "--no-report"}, "tune.json",
+                        {"gains.yaml", "metrics.json", "journal.jsonl", "journal_round1.jsonl"});
+  ExpectSameAcrossRanks({"stress", kProblem, "--threads", "1", "--quiet", "--no-report"},
+                        "stress.json", {"worst.yaml", "metrics.json", "journal.jsonl"});
+}
+
 TEST(MpiCli, ACommandThatIsNotDistributedRunsOnRankZeroWithTheSameBytes) {
   TempDir plain, run, cap;
   const ProcessResult ref = RunQuadtune(
