@@ -199,7 +199,9 @@ TEST(MpiCli, ARankThatDiesEndsTheJobAndNothingIsWritten) {
 
 /// Starts `command` (a shell command line) as a child, waits until `journal` holds more than
 /// `lines` lines, and sends `signal` to it; returns once it has ended. False if it finished first.
-bool InterruptOnceJournaled(const std::string& command, const fs::path& journal, int lines, int signal) {
+/// With `kill_pattern`, the signal goes to every process whose command line holds it.
+bool InterruptOnceJournaled(const std::string& command, const fs::path& journal, int lines, int signal,
+                            const std::string& kill_pattern = "") {
   const pid_t pid = ::fork();
   if (pid < 0) return false;
   if (pid == 0) {
@@ -215,9 +217,23 @@ bool InterruptOnceJournaled(const std::string& command, const fs::path& journal,
     if (n > lines) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
-  ::kill(pid, signal);
+  // "[/]tmp/..." matches the job's command lines but not the shell that runs pkill or pgrep
+  // (whose own command line holds the brackets).
+  const std::string pattern =
+      kill_pattern.empty() ? "" : "[" + kill_pattern.substr(0, 1) + "]" + kill_pattern.substr(1);
+  if (kill_pattern.empty()) {
+    ::kill(pid, signal);
+  } else {
+    // Every process of the job at once (mpirun and its ranks): a signal to mpirun alone leaves
+    // its ranks running on for seconds before they notice.
+    (void)std::system(("pkill -" + std::to_string(signal) + " -f " + ShellQuote(pattern)).c_str());
+  }
   int status = 0;
   ::waitpid(pid, &status, 0);
+  for (int i = 0; i < 200 && !kill_pattern.empty(); ++i) {  // until no rank is left (10 s at most)
+    if (std::system(("pgrep -f " + ShellQuote(pattern) + " >/dev/null").c_str()) != 0) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
   return !(WIFEXITED(status) && WEXITSTATUS(status) == 0);
 }
 
@@ -228,41 +244,49 @@ json UntimedTune(const fs::path& file) {
 }
 
 // The journal is the same file whether rank 0 of a job or a plain process wrote it: a tune
-// started under mpirun and cancelled (SIGTERM to mpirun, as scancel does) resumes without MPI
-// to the uninterrupted result, and a plain run killed resumes under mpirun to it too.
+// started under mpirun and killed a third of the way in resumes without MPI to the
+// uninterrupted result, and a plain run killed resumes under mpirun to it too; each resumed
+// run replays part of the work and computes the rest.
 TEST(MpiCli, ATuneResumesAcrossTheMpiAndThePlainRun) {
+  // A search long enough (about 2 s) to be interrupted a third of the way in.
+  const std::vector<std::string> base = {"tune", "problems/quad_450.yaml", "--budget", "100",
+                                         "--quiet", "--no-report", "--threads", "1"};
   TempDir ref, a, b, cap;
-  ASSERT_EQ(RunQuadtune({"tune", "problems/smoke.yaml", "--quiet", "--no-report", "--threads", "1",
-                         "--out", (ref / "o").string()},
-                        cap.path())
-                .exit_code,
-            0);
+  std::vector<std::string> args = base;
+  args.insert(args.end(), {"--out", (ref / "o").string()});
+  ASSERT_EQ(RunQuadtune(args, cap.path()).exit_code, 0);
   const json reference = UntimedTune(ref / "o" / "tune.json");
   const int total = reference["evaluations"].get<int>();
-  const std::string args = " tune problems/smoke.yaml --quiet --no-report --threads 1 --out ";
+  std::string tail;
+  for (const auto& s : base) tail += " " + ShellQuote(s);
   const std::string mpirun = ShellQuote(QUADTUNE_TEST_MPIEXEC) +
                              " --allow-run-as-root --oversubscribe -np 2 " + ShellQuote(QuadtuneBinary());
-  ASSERT_TRUE(InterruptOnceJournaled(mpirun + args + ShellQuote((a / "o").string()),
-                                     a / "o" / "journal.jsonl", total / 3, SIGTERM))
-      << "the MPI run finished before it was cancelled";
-  // (mpirun passes the cancel on to rank 0 as an interrupt: the run stops at its next
-  // evaluation and exits 130 with what it has, or dies; either way --resume continues it.)
-  ASSERT_EQ(RunQuadtune({"tune", "problems/smoke.yaml", "--quiet", "--no-report", "--threads", "1",
-                         "--resume", "--out", (a / "o").string()},
-                        cap.path())
-                .exit_code,
-            0);
+  // The whole job killed (a node lost, a job cancelled with SIGKILL): its ranks and mpirun.
+  ASSERT_TRUE(InterruptOnceJournaled(mpirun + tail + " --out " + ShellQuote((a / "o").string()),
+                                     a / "o" / "journal.jsonl", total / 3, SIGKILL,
+                                     (a / "o").string()))
+      << "the MPI run finished before it was killed";
+  auto resumed_computes = [&](const fs::path& file) {  // the resumed run did part of the work
+    const json j = json::parse(ReadText(file));
+    const int replayed = j["replayed_from_journal"].get<int>();
+    EXPECT_GT(replayed, 0) << file;
+    EXPECT_LT(replayed, total) << file << ": the first run was not interrupted";
+  };
+  args = base;
+  args.insert(args.end(), {"--resume", "--out", (a / "o").string()});
+  ASSERT_EQ(RunQuadtune(args, cap.path()).exit_code, 0);
   EXPECT_EQ(UntimedTune(a / "o" / "tune.json"), reference);
-  EXPECT_GT(json::parse(ReadText(a / "o" / "tune.json"))["replayed_from_journal"].get<int>(), 0);
-  ASSERT_TRUE(InterruptOnceJournaled(ShellQuote(QuadtuneBinary()) + args + ShellQuote((b / "o").string()),
+  resumed_computes(a / "o" / "tune.json");
+  ASSERT_TRUE(InterruptOnceJournaled(ShellQuote(QuadtuneBinary()) + tail + " --out " +
+                                         ShellQuote((b / "o").string()),
                                      b / "o" / "journal.jsonl", total / 3, SIGKILL))
       << "the plain run finished before it was killed";
-  const ProcessResult r = Mpirun(2, {"tune", "problems/smoke.yaml", "--quiet", "--no-report", "--threads",
-                                     "1", "--resume", "--out", (b / "o").string()},
-                                 cap.path());
+  args = base;
+  args.insert(args.end(), {"--resume", "--out", (b / "o").string()});
+  const ProcessResult r = Mpirun(2, args, cap.path());
   ASSERT_EQ(r.exit_code, 0) << r.Describe();
   EXPECT_EQ(UntimedTune(b / "o" / "tune.json"), reference);
-  EXPECT_GT(json::parse(ReadText(b / "o" / "tune.json"))["replayed_from_journal"].get<int>(), 0);
+  resumed_computes(b / "o" / "tune.json");
 }
 
 }  // namespace
