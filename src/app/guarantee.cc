@@ -39,7 +39,7 @@ problem::Problem GuaranteeMemberProblem(const problem::Problem& p, const Guarant
   return MemberProblem(p, m.x, m.noise_stream, "member_" + std::to_string(m.index));
 }
 
-GuaranteeResult RunGuarantee(const GuaranteeInput& in) {
+GuaranteeResult PlanGuarantee(const GuaranteeInput& in) {
   const problem::Problem& p = in.problem;
   GuaranteeResult r;
   r.problem_name = p.name;
@@ -76,6 +76,12 @@ GuaranteeResult RunGuarantee(const GuaranteeInput& in) {
   RefuseAbsurdWork(EstimateWork(in.problem, static_cast<double>(r.n),
                                 std::to_string(r.n) + " members"),
                    "quadtune guarantee");
+  return r;
+}
+
+GuaranteeResult RunGuarantee(const GuaranteeInput& in) {
+  const problem::Problem& p = in.problem;
+  GuaranteeResult r = PlanGuarantee(in);
   r.threads = tune::ResolveThreads(in.threads);
   const auto t0 = std::chrono::steady_clock::now();
   r.members.resize(static_cast<std::size_t>(r.n));

@@ -54,6 +54,9 @@ struct GuaranteeResult {
   long long gather_bytes = 0;
 };
 
+/// The request validated (InputError naming the option or key, nothing run): the options as
+/// they will run and N, in a result whose members are still empty.
+[[nodiscard]] GuaranteeResult PlanGuarantee(const GuaranteeInput& in);
 /// Refuses (InputError, nothing run) a class without parameters, options out of range, or an
 /// N above kMaxGuaranteeMembers.
 [[nodiscard]] GuaranteeResult RunGuarantee(const GuaranteeInput& in);

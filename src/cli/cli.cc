@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <sstream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -44,16 +45,21 @@ std::optional<std::uint64_t> ParseSeed(const std::string& text) {
 
 void TakeRunDirectory(std::optional<report::OutputDir>* dir, const std::string& path,
                       report::OutputPolicy policy) {
+  // The command's first collective (cluster::FirstFailure): a rank whose input failed before it
+  // takes part from RunCli's handler, so every rank learns who failed.
   if (cluster::IsWriter()) {
     try {
       dir->emplace(path, std::move(policy));
     } catch (...) {
-      (void)cluster::AllAgree(false);
+      if (cluster::Size() > 1) (void)cluster::FirstFailure(true);
       throw;
     }
   }
-  if (!cluster::AllAgree(true)) {
-    throw InputError(path + ": rank 0 of the MPI job refused the output directory");
+  const int failed = cluster::FirstFailure(false);
+  if (failed == 0) throw ReportedByAnotherRank(path + ": rank 0 of the MPI job refused the output directory");
+  if (failed > 0) {
+    throw ReportedByAnotherRank("rank " + std::to_string(failed) +
+                            " of the MPI job could not start (its message is above)");
   }
 }
 
@@ -240,48 +246,88 @@ int RunCli(int argc, const char* const* argv, std::ostream& out, std::ostream& e
   // text when it is made, never its footer callback: this one stays the top level's).
   app.footer([&app] { return CommandSynopses(app); });
   app.set_help_all_flag("--help-all", "Print this help message and every command's own, and exit");
+  // What the command line ended in, when it ends the run (help, version, a parse error).
+  std::optional<int> parsed_to;
+  std::string parse_error;
   if (const std::string unknown = UnknownCommand(app, argc, argv); !unknown.empty()) {
-    ctx.err << "quadtune: unknown command '" << unknown << "'; valid commands are: "
-        << CommandNames(app) << "\nRun 'quadtune --help' for usage.\n";
-    return kExitBadInput;
-  }
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    ctx.out << app.help();
-    return kExitOk;
-  } catch (const CLI::CallForAllHelp& e) {
-    ctx.out << app.help("", CLI::AppFormatMode::All);
-    return kExitOk;
-  } catch (const CLI::CallForVersion& e) {
-    ctx.out << "quadtune " << QUADTUNE_VERSION << "\n";
-    return kExitOk;
-  } catch (const CLI::ParseError& e) {
-    // Subcommand help (--help after a subcommand) is also a ParseError with exit code 0.
-    if (e.get_exit_code() == 0) {
-      std::ostringstream help;
-      app.exit(e, help, help);
-      ctx.out << help.str();
-      return kExitOk;
+    parse_error = "quadtune: unknown command '" + unknown + "'; valid commands are: " +
+                  CommandNames(app) + "\nRun 'quadtune --help' for usage.\n";
+    parsed_to = kExitBadInput;
+  } else {
+    try {
+      app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+      ctx.out << app.help();
+      parsed_to = kExitOk;
+    } catch (const CLI::CallForAllHelp& e) {
+      ctx.out << app.help("", CLI::AppFormatMode::All);
+      parsed_to = kExitOk;
+    } catch (const CLI::CallForVersion& e) {
+      ctx.out << "quadtune " << QUADTUNE_VERSION << "\n";
+      parsed_to = kExitOk;
+    } catch (const CLI::ParseError& e) {
+      // Subcommand help (--help after a subcommand) is also a ParseError with exit code 0.
+      if (e.get_exit_code() == 0) {
+        std::ostringstream help;
+        app.exit(e, help, help);
+        ctx.out << help.str();
+        parsed_to = kExitOk;
+      } else {
+        parse_error = std::string("quadtune: ") + e.what() + "\nRun 'quadtune --help' for usage.\n";
+        parsed_to = kExitBadInput;
+      }
     }
-    ctx.err << "quadtune: " << e.what() << "\nRun 'quadtune --help' for usage.\n";
-    return kExitBadInput;
+  }
+  // In an MPI job the ranks first agree that each parsed its command line (a file that one
+  // node cannot see fails there alone): otherwise some would start work that others never join.
+  if (cluster::Size() > 1) {
+    const bool bad = parsed_to.has_value() && *parsed_to != kExitOk;
+    const int failed = cluster::FirstFailure(parsed_to.has_value());
+    if (failed >= 0) {
+      if (bad && (writer || failed != 0)) {
+        (writer ? ctx.err : err) << (writer ? "" : "quadtune (rank " + std::to_string(cluster::Rank()) + "): ")
+                                 << parse_error;
+      } else if (writer && !parsed_to) {
+        ctx.err << "quadtune: rank " << failed << " of the MPI job could not read its command line "
+                << "(its message is above)\n";
+      }
+      return parsed_to.value_or(kExitBadInput);
+    }
+  } else if (parsed_to) {
+    ctx.err << parse_error;
+    return *parsed_to;
   }
   if (cluster::Size() > 1 && !ctx.distributed) {
     if (!writer) return kExitOk;
     ctx.err << "quadtune: this command runs on rank 0 alone; the other " << cluster::Size() - 1
             << " ranks of the MPI job have nothing to do (distributed: guarantee, tune, "
                "stress; docs/cluster.md)\n";
+    cluster::GoSolo();  // rank 0 goes on as a job of one: no collective waits for the others
   }
+  const bool job = cluster::Size() > 1;
+  const long long started = cluster::Collectives();  // the command's own collectives come next
+  // An error on another rank than 0 is printed there when it is that rank's own: before the
+  // job's first collective, only if rank 0 did not fail too (the same bad input fails every
+  // rank, and rank 0 says it once); after it, always (rank 0 cannot know it).
+  auto report = [&](const std::string& text) {
+    bool own = true;
+    if (job && cluster::Collectives() == started) own = cluster::FirstFailure(true) != 0;
+    if (writer) {
+      ctx.err << text;
+    } else if (own) {
+      err << "quadtune (rank " << cluster::Rank() << "): " << text;
+    }
+  };
   try {
     return ctx.action ? ctx.action() : kExitBadInput;
+  } catch (const ReportedByAnotherRank& e) {
+    if (writer) ctx.err << "quadtune: error:\n" << e.what() << "\n";
+    return kExitBadInput;
   } catch (const InputError& e) {
-    ctx.err << "quadtune: error:\n" << e.what() << "\n";
+    report(std::string("quadtune: error:\n") + e.what() + "\n");
     return kExitBadInput;
   } catch (const std::exception& e) {
-    // Not silenced on the other ranks of a job: an internal error may be theirs alone.
-    (writer ? ctx.err : err) << "quadtune" << (writer ? "" : " (rank " + std::to_string(cluster::Rank()) + ")")
-                             << ": internal error: " << e.what() << "\n";
+    report(std::string("quadtune: internal error: ") + e.what() + "\n");
     return kExitBadInput;
   }
 }

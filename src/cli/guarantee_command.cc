@@ -45,6 +45,7 @@ int RunGuaranteeCommand(GuaranteeArgs a, Context& ctx) {
   // The members are distributed over the ranks of an MPI job (docs/cluster.md); rank 0 alone
   // takes the directory, writes and prints. Its directory checks come before the work, and the
   // other ranks learn of a refusal before they start.
+  (void)app::PlanGuarantee(in);  // every check of the request before the directory and the work
   std::optional<report::OutputDir> taken;
   TakeRunDirectory(&taken, a.out_dir,
                    {.owns = {"guarantee.json", "worst.yaml", "metrics.json", "nominal.yaml",

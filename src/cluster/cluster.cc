@@ -23,6 +23,7 @@ namespace quadtune::cluster {
 namespace {
 int g_rank = 0;
 int g_size = 1;
+long long g_collectives = 0;
 #ifdef QUADTUNE_HAVE_MPI
 bool g_started = false;  // this Session called MPI_Init_thread (so it calls MPI_Finalize)
 #endif
@@ -51,6 +52,14 @@ Session::Session(int* argc, char*** argv) {
     int provided = 0;
     MPI_Init_thread(argc, argv, MPI_THREAD_FUNNELED, &provided);
     g_started = true;
+    MPI_Comm_rank(MPI_COMM_WORLD, &g_rank);
+    MPI_Comm_size(MPI_COMM_WORLD, &g_size);
+    // OpenMP threads run inside a rank while its main thread alone communicates: an MPI that
+    // cannot promise that is not used.
+    if (provided < MPI_THREAD_FUNNELED) {
+      AbortJob("this MPI library does not provide MPI_THREAD_FUNNELED", 2);
+    }
+    return;
   }
   MPI_Comm_rank(MPI_COMM_WORLD, &g_rank);
   MPI_Comm_size(MPI_COMM_WORLD, &g_size);
@@ -85,6 +94,7 @@ long long BlockBegin(long long n, int rank, int size) {
 }
 
 std::vector<std::string> AllGatherStrings(const std::vector<std::string>& mine) {
+  ++g_collectives;
   if (g_size == 1) return mine;
 #ifdef QUADTUNE_HAVE_MPI
   // One blob per rank: for each string its length (8 bytes, host order: every rank of a job
@@ -95,18 +105,22 @@ std::vector<std::string> AllGatherStrings(const std::vector<std::string>& mine) 
     blob.append(reinterpret_cast<const char*>(&n), sizeof n);
     blob += s;
   }
-  if (blob.size() > static_cast<std::size_t>(INT_MAX)) {
-    throw InputError("cluster: a rank's results exceed one MPI message (2^31 - 1 bytes)");
-  }
-  const int size = static_cast<int>(blob.size());
-  std::vector<int> sizes(static_cast<std::size_t>(g_size)), displs(static_cast<std::size_t>(g_size));
-  MPI_Allgather(&size, 1, MPI_INT, sizes.data(), 1, MPI_INT, MPI_COMM_WORLD);
+  // The sizes first, 64 bits wide, so that every rank makes the same check of the total (a
+  // rank that refused alone would leave the others waiting).
+  const long long size64 = static_cast<long long>(blob.size());
+  std::vector<long long> sizes64(static_cast<std::size_t>(g_size));
+  MPI_Allgather(&size64, 1, MPI_LONG_LONG, sizes64.data(), 1, MPI_LONG_LONG, MPI_COMM_WORLD);
   long long total = 0;
+  std::vector<int> sizes(static_cast<std::size_t>(g_size)), displs(static_cast<std::size_t>(g_size));
   for (int r = 0; r < g_size; ++r) {
+    if (total + sizes64[static_cast<std::size_t>(r)] > INT_MAX) {
+      AbortJob("cluster: the results of one batch exceed one MPI message (2^31 - 1 bytes)", 2);
+    }
     displs[static_cast<std::size_t>(r)] = static_cast<int>(total);
-    total += sizes[static_cast<std::size_t>(r)];
+    sizes[static_cast<std::size_t>(r)] = static_cast<int>(sizes64[static_cast<std::size_t>(r)]);
+    total += sizes64[static_cast<std::size_t>(r)];
   }
-  if (total > INT_MAX) throw InputError("cluster: the results exceed one MPI message (2^31 - 1 bytes)");
+  const int size = static_cast<int>(size64);
   std::string all(static_cast<std::size_t>(total), '\0');
   MPI_Allgatherv(blob.data(), size, MPI_BYTE, all.data(), sizes.data(), displs.data(), MPI_BYTE,
                  MPI_COMM_WORLD);
@@ -124,13 +138,30 @@ std::vector<std::string> AllGatherStrings(const std::vector<std::string>& mine) 
 #endif
 }
 
+int FirstFailure(bool failed) {
+  ++g_collectives;
+  int mine = failed ? g_rank : INT_MAX, first = mine;
+#ifdef QUADTUNE_HAVE_MPI
+  if (g_size > 1) MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+#endif
+  return first == INT_MAX ? -1 : first;
+}
+
+long long Collectives() { return g_collectives; }
+
+void GoSolo() {
+  g_size = 1;  // rank 0 only: the others end
+}
+
 void Barrier() {
+  ++g_collectives;
 #ifdef QUADTUNE_HAVE_MPI
   if (g_size > 1) MPI_Barrier(MPI_COMM_WORLD);
 #endif
 }
 
 bool AllAgree(bool mine) {
+  ++g_collectives;
 #ifdef QUADTUNE_HAVE_MPI
   if (g_size > 1) {
     int in = mine ? 1 : 0, out = 0;
@@ -157,6 +188,7 @@ void FaultPoint() {
 }
 
 std::vector<double> AllGatherBlocks(const std::vector<double>& mine, long long n, int per_item) {
+  ++g_collectives;
   if (g_size == 1) return mine;
 #ifdef QUADTUNE_HAVE_MPI
   if (n * per_item > INT_MAX) {
@@ -179,6 +211,8 @@ std::vector<double> AllGatherBlocks(const std::vector<double>& mine, long long n
                  displs.data(), MPI_DOUBLE, MPI_COMM_WORLD);
   return all;
 #else
+  (void)n;
+  (void)per_item;
   return mine;
 #endif
 }

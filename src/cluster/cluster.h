@@ -55,6 +55,19 @@ class Session {
 /// gather apart from the wait for the slowest rank.
 void Barrier();
 
+/// The smallest rank that passes true, or -1 if none does (an MPI_Allreduce MIN; with one
+/// rank, 0 or -1). The first collective of every distributed command: a rank that failed
+/// before it (its input, or rank 0's output directory) says so here, and every rank learns
+/// who failed instead of waiting for it.
+[[nodiscard]] int FirstFailure(bool failed);
+
+/// Collectives this process has taken part in (0: the job has not started its common work).
+[[nodiscard]] long long Collectives();
+
+/// For a command that is not distributed: rank 0 goes on as a job of one (Size() 1, every
+/// collective a no-op), while the other ranks end.
+void GoSolo();
+
 /// Whether every rank passes true (a logical AND over the job; `mine` with one rank). Every
 /// rank must call it at the same point: it is how rank 0 tells the others that a check only it
 /// makes (its output directory) failed before the distributed work begins.

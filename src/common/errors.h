@@ -33,6 +33,13 @@ class InputError : public std::runtime_error {
   std::vector<ValidationError> errors_;
 };
 
+/// Bad input whose message another rank of an MPI job prints (rank 0 for an error every rank
+/// meets, or the rank that failed alone): this rank ends with exit 2 and says nothing.
+class ReportedByAnotherRank : public InputError {
+ public:
+  using InputError::InputError;
+};
+
 /// Throws InputError if `errors` is not empty.
 void ThrowIfAny(const std::vector<ValidationError>& errors);
 

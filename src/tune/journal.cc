@@ -197,9 +197,19 @@ JsonlJournal::JsonlJournal(std::string path, bool resume, const std::string& fin
     if (!job) throw;
     failure = std::current_exception();
   }
-  if (job && !cluster::AllAgree(failure == nullptr)) {
-    if (failure) std::rethrow_exception(failure);
-    throw InputError(path_ + ": another rank of the job could not read the journal");
+  if (job) {
+    const int first = cluster::FirstFailure(failure != nullptr);
+    if (first >= 0) {
+      // Every rank read the same file: rank 0 says why when it failed too, else the rank
+      // that failed does, and rank 0 names it.
+      if (failure && (cluster::Rank() == 0 || first != 0)) std::rethrow_exception(failure);
+      if (cluster::Rank() == 0) {
+        throw InputError(path_ + ": rank " + std::to_string(first) +
+                         " of the job could not read the journal (its message is above)");
+      }
+      throw ReportedByAnotherRank(path_ + ": the journal could not be read on rank " +
+                                  std::to_string(first));
+    }
   }
   if (!cluster::IsWriter()) {
     if (!cluster::AllAgree(true)) {

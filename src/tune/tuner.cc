@@ -87,7 +87,18 @@ struct Shared {
   int done = 0;
   int replayed = 0;  // of done, from the journal
   double best = std::numeric_limits<double>::infinity();
+  /// In an MPI job: the stop every rank agrees on. A SIGINT reaches the ranks at different
+  /// moments; each rank reads only this flag, which is set by a collective OR of the local
+  /// flags after each committed evaluation (the same point on every rank), so all ranks stop
+  /// at the same evaluation and none waits for a batch the others never start.
+  bool job_stop = false;
 };
+
+/// Whether the search stops: the local flag in one process, the agreed one in a job.
+bool StopRequested(const Shared& s) {
+  if (cluster::Size() > 1) return s.job_stop;
+  return s.stop != nullptr && s.stop->load();
+}
 
 /// An Evaluation as bytes, every double bit for bit (NaN and infinities included), for the
 /// gather of a batch over the ranks of an MPI job; UnpackEvaluation reverses it.
@@ -150,7 +161,7 @@ class StartContext {
   StartContext(Shared* shared, int start, int threads, StartResult* result)
       : s_(shared), start_(start), parallel_ok_(threads > 1), threads_(threads), result_(result) {}
 
-  bool Stopped() const { return error_ != nullptr || (s_->stop != nullptr && s_->stop->load()); }
+  bool Stopped() const { return error_ != nullptr || StopRequested(*s_); }
 
   /// The journal's InputError, if a record was made at another point. NLopt swallows an
   /// exception thrown in its callbacks (the stage would just end "FAILURE"), so the error is
@@ -216,6 +227,11 @@ class StartContext {
       std::vector<std::string> mine;
       for (int j = begin; j < end; ++j) mine.push_back(PackEvaluation(fresh[static_cast<std::size_t>(j)]));
       const std::vector<std::string> all = cluster::AllGatherStrings(mine);
+      if (static_cast<int>(all.size()) != n_todo) {
+        cluster::AbortJob("tune: a batch gathered " + std::to_string(all.size()) + " evaluations of " +
+                              std::to_string(n_todo) + " (the ranks have drifted apart)",
+                          2);
+      }
       for (int j = 0; j < n_todo; ++j) {
         fresh[static_cast<std::size_t>(j)] = UnpackEvaluation(all[static_cast<std::size_t>(j)]);
       }
@@ -269,6 +285,9 @@ class StartContext {
     }
     cache_.insert(cache_.begin(), {u, std::move(e)});
     if (cache_.size() > 4) cache_.pop_back();
+    if (cluster::Size() > 1 && !s_->job_stop) {
+      s_->job_stop = !cluster::AllAgree(!(s_->stop != nullptr && s_->stop->load()));
+    }
     return cache_.front().second;
   }
 
@@ -773,7 +792,7 @@ TuneSummary Tune(const ObjectiveFn& objective, const SearchSpace& space, const E
   summary.best_cost = best.cost;
   summary.feasible = best.feasible;
   summary.best_x = space.ToPhysical(summary.best_u);
-  summary.interrupted = stop != nullptr && stop->load();
+  summary.interrupted = StopRequested(shared);
   return summary;
 }
 

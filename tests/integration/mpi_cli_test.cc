@@ -183,6 +183,28 @@ TEST(MpiCli, BadInputIsRefusedOnceWithExit2) {
   EXPECT_FALSE(fs::exists(run / "o" / "guarantee.json"));
 }
 
+// A failure on one rank only (MPMD: rank 1 is given a file that does not exist, as a node
+// that cannot see it would be): every rank ends at once with exit 2, the failing rank says
+// why, and rank 0 says which rank failed; nothing is written.
+TEST(MpiCli, AFailureOnOneRankOnlyEndsEveryRankAndIsSaidByThatRank) {
+  TempDir run, cap;
+  ProcessResult r;
+  const std::string out = (run / "o").string();
+  r.command = "timeout 120 " + ShellQuote(QUADTUNE_TEST_MPIEXEC) + " --allow-run-as-root --oversubscribe -np 1 " +
+              ShellQuote(QuadtuneBinary()) + " guarantee " + kProblem + " --threads 1 --out " + ShellQuote(out) +
+              " : -np 1 " + ShellQuote(QuadtuneBinary()) + " guarantee no/such/problem.yaml --threads 1 --out " +
+              ShellQuote(out);
+  const fs::path o = cap.path() / "stdout.txt", e = cap.path() / "stderr.txt";
+  const int status = std::system((r.command + " >" + ShellQuote(o.string()) + " 2>" + ShellQuote(e.string())).c_str());
+  ASSERT_TRUE(WIFEXITED(status)) << r.command;
+  const int code = WEXITSTATUS(status);
+  r.err = ReadText(e);
+  EXPECT_EQ(code, 2) << r.err;
+  EXPECT_NE(r.err.find("quadtune (rank 1)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("rank 1 of the MPI job"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(run / "o" / "guarantee.json"));
+}
+
 // A rank killed in the middle of the work (QUADTUNE_FAULT_KILL_RANK, cluster::FaultPoint):
 // mpirun ends the whole job with a failure, and no result is written.
 TEST(MpiCli, ARankThatDiesEndsTheJobAndNothingIsWritten) {
@@ -199,7 +221,8 @@ TEST(MpiCli, ARankThatDiesEndsTheJobAndNothingIsWritten) {
 
 /// Starts `command` (a shell command line) as a child, waits until `journal` holds more than
 /// `lines` lines, and sends `signal` to it; returns once it has ended. False if it finished first.
-/// With `kill_pattern`, the signal goes to every process whose command line holds it.
+/// With `kill_pattern` (an extended regular expression), the signal goes to every process
+/// whose command line matches it.
 bool InterruptOnceJournaled(const std::string& command, const fs::path& journal, int lines, int signal,
                             const std::string& kill_pattern = "") {
   const pid_t pid = ::fork();
@@ -217,10 +240,7 @@ bool InterruptOnceJournaled(const std::string& command, const fs::path& journal,
     if (n > lines) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
-  // "[/]tmp/..." matches the job's command lines but not the shell that runs pkill or pgrep
-  // (whose own command line holds the brackets).
-  const std::string pattern =
-      kill_pattern.empty() ? "" : "[" + kill_pattern.substr(0, 1) + "]" + kill_pattern.substr(1);
+  const std::string& pattern = kill_pattern;
   if (kill_pattern.empty()) {
     ::kill(pid, signal);
   } else {
@@ -236,6 +256,10 @@ bool InterruptOnceJournaled(const std::string& command, const fs::path& journal,
   }
   return !(WIFEXITED(status) && WEXITSTATUS(status) == 0);
 }
+
+/// A regular expression for `text` that the command line of the shell running pkill or pgrep
+/// (which holds the expression itself) does not match: "[/]tmp/...".
+std::string OnlyOthers(const std::string& text) { return "[" + text.substr(0, 1) + "]" + text.substr(1); }
 
 json UntimedTune(const fs::path& file) {
   json j = json::parse(ReadText(file));
@@ -264,7 +288,7 @@ TEST(MpiCli, ATuneResumesAcrossTheMpiAndThePlainRun) {
   // The whole job killed (a node lost, a job cancelled with SIGKILL): its ranks and mpirun.
   ASSERT_TRUE(InterruptOnceJournaled(mpirun + tail + " --out " + ShellQuote((a / "o").string()),
                                      a / "o" / "journal.jsonl", total / 3, SIGKILL,
-                                     (a / "o").string()))
+                                     OnlyOthers((a / "o").string())))
       << "the MPI run finished before it was killed";
   auto resumed_computes = [&](const fs::path& file) {  // the resumed run did part of the work
     const json j = json::parse(ReadText(file));
@@ -287,6 +311,55 @@ TEST(MpiCli, ATuneResumesAcrossTheMpiAndThePlainRun) {
   ASSERT_EQ(r.exit_code, 0) << r.Describe();
   EXPECT_EQ(UntimedTune(b / "o" / "tune.json"), reference);
   resumed_computes(b / "o" / "tune.json");
+}
+
+// A SIGINT to every rank (as srun passes a Ctrl-C on) reaches them at different moments; the
+// ranks stop at the evaluation they agree on, rank 0 writes the interrupted run (exit 130),
+// and --resume ends at the uninterrupted result.
+TEST(MpiCli, AnInterruptStopsEveryRankAtTheSameEvaluation) {
+  const std::vector<std::string> base = {"tune", "problems/quad_450.yaml", "--budget", "100",
+                                         "--quiet", "--no-report", "--threads", "1"};
+  TempDir ref, a, cap;
+  std::vector<std::string> args = base;
+  args.insert(args.end(), {"--out", (ref / "o").string()});
+  ASSERT_EQ(RunQuadtune(args, cap.path()).exit_code, 0);
+  const json reference = UntimedTune(ref / "o" / "tune.json");
+  const int total = reference["evaluations"].get<int>();
+  std::string tail;
+  for (const auto& s : base) tail += " " + ShellQuote(s);
+  const std::string out = (a / "o").string();
+  // The ranks' command lines start with the binary; mpirun's does not.
+  const std::string ranks_only = "^" + OnlyOthers(QuadtuneBinary()) + " tune .*" + out;
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const std::string cmd = "exec " + ShellQuote(QUADTUNE_TEST_MPIEXEC) +
+                            " --allow-run-as-root --oversubscribe -np 2 " + ShellQuote(QuadtuneBinary()) +
+                            tail + " --out " + ShellQuote(out) + " >/dev/null 2>&1";
+    ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    std::_Exit(127);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (std::chrono::steady_clock::now() < deadline) {
+    std::ifstream in(a / "o" / "journal.jsonl");
+    int n = 0;
+    for (std::string l; std::getline(in, l);) ++n;
+    if (n > total / 3) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  (void)std::system(("pkill -INT -f " + ShellQuote(ranks_only)).c_str());
+  int status = 0;
+  ::waitpid(pid, &status, 0);  // a hang here (ranks waiting for each other) fails by timeout
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  const json stopped = json::parse(ReadText(a / "o" / "tune.json"));
+  EXPECT_TRUE(stopped["interrupted"].get<bool>());
+  EXPECT_LT(stopped["evaluations"].get<int>(), total);
+  args = base;
+  args.insert(args.end(), {"--resume", "--out", out});
+  const ProcessResult r = Mpirun(2, args, cap.path());
+  ASSERT_EQ(r.exit_code, 0) << r.Describe();
+  EXPECT_EQ(UntimedTune(a / "o" / "tune.json"), reference);
 }
 
 }  // namespace
