@@ -7,6 +7,7 @@
 #include "app/json_util.h"
 
 #include "app/run_support.h"
+#include "cluster/cluster.h"
 #include "tune/search_space.h"
 
 namespace quadtune::app {
@@ -75,6 +76,9 @@ std::string StressFingerprint(const StressInput& in) {
 StressResult RunStress(const StressInput& in, tune::EvaluationLog* journal,
                        const std::atomic<bool>* stop, const tune::ProgressFn& progress) {
   const problem::Problem& p = in.problem;
+  // Every rank of an MPI job runs this search alike, and the two member runs after it: a
+  // member's scenarios may be split over the ranks (tune/problem_objective.cc).
+  const cluster::ReplicatedScope replicated;
   StressResult r;
   r.problem_name = p.name;
   r.requirements = RequirementsOf(p);

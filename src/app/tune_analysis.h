@@ -51,6 +51,8 @@ inline constexpr double kSensitivityStep = 0.01;
 /// For each tuned parameter at `best_x`: the goals evaluated at x (1 +- step), central where
 /// the box allows and one-sided at a bound, scaled to a +step change: (up - down) step x /
 /// (hi - lo). The certificate goal is left out (a pass/fail constraint with its own margin).
+/// Inside a cluster::ReplicatedScope of an MPI job (every rank calling it alike) the runs are
+/// split over the ranks; the rows are the same bytes for any number of ranks.
 [[nodiscard]] std::vector<ParameterSensitivity> GoalSensitivities(
     const cost::ObjectiveProblem& objective, const control::ControllerSpec& base,
     const tune::SearchSpace& space, const Eigen::VectorXd& best_x, double step = kSensitivityStep);

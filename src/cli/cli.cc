@@ -71,6 +71,17 @@ problem::Problem LoadProblemWithGains(const std::string& problem_file,
 }
 
 namespace {
+
+/// A message that reaches the stream in one write: in an MPI job every rank's stderr is
+/// forwarded by the launcher to one terminal, and pieces written apart can interleave with
+/// another rank's message.
+struct OneWrite {
+  std::string text;
+};
+std::ostream& operator<<(std::ostream& os, const OneWrite& m) {
+  os.write(m.text.data(), static_cast<std::streamsize>(m.text.size()));
+  return os.flush();
+}
 // lyapunov.csv: V_T(t) and ||p - p_r||(t) of every refutation run, for the report's V_T figure.
 // A run keeps at most kLyapunovRows rows: each bucket of consecutive samples gives its first
 // time and its largest V_T and error, so the plotted curve never hides a peak.
@@ -285,11 +296,11 @@ int RunCli(int argc, const char* const* argv, std::ostream& out, std::ostream& e
     const int failed = cluster::FirstFailure(parsed_to.has_value());
     if (failed >= 0) {
       if (bad && (writer || failed != 0)) {
-        (writer ? ctx.err : err) << (writer ? "" : "quadtune (rank " + std::to_string(cluster::Rank()) + "): ")
-                                 << parse_error;
+        (writer ? ctx.err : err) << OneWrite((writer ? "" : "quadtune (rank " + std::to_string(cluster::Rank()) + "): ") +
+                                             parse_error);
       } else if (writer && !parsed_to) {
-        ctx.err << "quadtune: rank " << failed << " of the MPI job could not read its command line "
-                << "(its message is above)\n";
+        ctx.err << OneWrite("quadtune: rank " + std::to_string(failed) +
+                            " of the MPI job could not read its command line (its message is above)\n");
       }
       return parsed_to.value_or(kExitBadInput);
     }
@@ -313,15 +324,15 @@ int RunCli(int argc, const char* const* argv, std::ostream& out, std::ostream& e
     bool own = true;
     if (job && cluster::Collectives() == started) own = cluster::FirstFailure(true) != 0;
     if (writer) {
-      ctx.err << text;
+      ctx.err << OneWrite(text);
     } else if (own) {
-      err << "quadtune (rank " << cluster::Rank() << "): " << text;
+      err << OneWrite("quadtune (rank " + std::to_string(cluster::Rank()) + "): " + text);
     }
   };
   try {
     return ctx.action ? ctx.action() : kExitBadInput;
   } catch (const ReportedByAnotherRank& e) {
-    if (writer) ctx.err << "quadtune: error:\n" << e.what() << "\n";
+    if (writer) ctx.err << OneWrite(std::string("quadtune: error:\n") + e.what() + "\n");
     return kExitBadInput;
   } catch (const InputError& e) {
     report(std::string("quadtune: error:\n") + e.what() + "\n");

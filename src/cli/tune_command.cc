@@ -126,21 +126,26 @@ int RunTune(TuneArgs a, Context& ctx) {
     }
   }
   EndConsoleProgress(quiet);
-  // The other ranks' part ends with the search: what follows (the goals, the certificates,
-  // the files) is rank 0's alone and needs no other rank.
+  // The tuned gains, both gain sets evaluated once more for the goal comparison, and the
+  // sensitivity runs around the optimum (app/tune_analysis.h). In an MPI job every rank takes
+  // part (their scenarios and runs split over the ranks, results gathered bit for bit).
+  control::ControllerSpec best = p.controller;
+  space.Apply(summary.best_x, &best);
+  cost::ObjectiveResult tuned_full, initial_full;
+  tune::Evaluation initial_eval;
+  std::vector<app::ParameterSensitivity> sensitivity;
+  {
+    const cluster::ReplicatedScope replicated;
+    (void)tune::EvaluateGains(objective, best, true, &tuned_full, goal);
+    initial_eval = tune::EvaluateGains(objective, p.controller, true, &initial_full, goal);
+    sensitivity = app::GoalSensitivities(objective, p.controller, space, summary.best_x);
+  }
+  // The other ranks' part ends here: what follows (the certificates, the files) is rank 0's
+  // alone and needs no other rank.
   if (!cluster::IsWriter()) return summary.interrupted ? 130 : kExitOk;
   report::OutputDir& dir = *taken;
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-
-  // The tuned gains, and both gain sets evaluated once more for the goal comparison.
-  control::ControllerSpec best = p.controller;
-  space.Apply(summary.best_x, &best);
-  cost::ObjectiveResult tuned_full, initial_full;
-  const tune::Evaluation tuned_eval =
-      tune::EvaluateGains(objective, best, true, &tuned_full, goal);
-  const tune::Evaluation initial_eval =
-      tune::EvaluateGains(objective, p.controller, true, &initial_full, goal);
   // The tuned gains' certificates (DOB-DSC): Theorem 1 as `quadtune verify` would write it, in
   // the mode of a Theorem 1 goal, else the problem's certify: mode; with a quadratic goal also
   // the quadratic certificate as `quadtune verify --theorem quadratic` writes it (the full
@@ -275,8 +280,7 @@ int RunTune(TuneArgs a, Context& ctx) {
   // Sensitivity of each goal to each tuned gain around the optimum (app/tune_analysis.h).
   {
     ordered_json rows = ordered_json::array();
-    for (const app::ParameterSensitivity& r :
-         app::GoalSensitivities(objective, p.controller, space, summary.best_x)) {
+    for (const app::ParameterSensitivity& r : sensitivity) {
       ordered_json row = {{"parameter", r.parameter}, {"value", r.value}, {"step", r.step}};
       if (!r.evaluated) {
         row["goals"] = nullptr;

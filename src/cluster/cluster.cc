@@ -24,6 +24,8 @@ namespace {
 int g_rank = 0;
 int g_size = 1;
 long long g_collectives = 0;
+thread_local int t_replicated = 0;  // ReplicatedScope depth on this thread
+thread_local int t_local = 0;       // LocalScope depth on this thread
 #ifdef QUADTUNE_HAVE_MPI
 bool g_started = false;  // this Session called MPI_Init_thread (so it calls MPI_Finalize)
 #endif
@@ -215,6 +217,42 @@ std::vector<double> AllGatherBlocks(const std::vector<double>& mine, long long n
   (void)per_item;
   return mine;
 #endif
+}
+
+ReplicatedScope::ReplicatedScope() { ++t_replicated; }
+ReplicatedScope::~ReplicatedScope() { --t_replicated; }
+LocalScope::LocalScope() { ++t_local; }
+LocalScope::~LocalScope() { --t_local; }
+
+bool Splittable() { return g_size > 1 && t_replicated > 0 && t_local == 0; }
+
+std::vector<std::string> MapBlocks(
+    long long n, const std::function<std::vector<std::string>(long long begin, long long end)>& run_block) {
+  if (g_size == 1) {
+    LocalScope local;
+    return run_block(0, n);
+  }
+  const long long begin = BlockBegin(n, g_rank, g_size), end = BlockBegin(n, g_rank + 1, g_size);
+  std::vector<std::string> mine;
+  try {
+    LocalScope local;
+    mine = run_block(begin, end);
+  } catch (const std::exception& e) {
+    AbortJob(e.what(), 2);
+  }
+  if (static_cast<long long>(mine.size()) != end - begin) {
+    AbortJob("cluster: a block of " + std::to_string(end - begin) + " items gave " +
+                 std::to_string(mine.size()) + " results",
+             2);
+  }
+  FaultPoint();
+  std::vector<std::string> all = AllGatherStrings(mine);
+  if (static_cast<long long>(all.size()) != n) {
+    AbortJob("cluster: " + std::to_string(all.size()) + " results gathered for " + std::to_string(n) +
+                 " items (the ranks have drifted apart)",
+             2);
+  }
+  return all;
 }
 
 }  // namespace quadtune::cluster

@@ -9,6 +9,7 @@
 // rank 0 alone prints and writes files.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -50,6 +51,42 @@ class Session {
 /// were split by BlockBegin. With one rank it returns `mine`. InputError if the total exceeds
 /// what one MPI message can count (2^31 - 1 bytes).
 [[nodiscard]] std::vector<std::string> AllGatherStrings(const std::vector<std::string>& mine);
+
+/// Marks code that every rank of the job runs alike, with the same data and in the same order
+/// (tune's search, a stress search): inside it, independent work may be split over the ranks
+/// (Splittable). Thread-local: only the thread that opened it (the main thread, which alone
+/// communicates) sees it, so an OpenMP worker never starts a collective. Nests.
+class ReplicatedScope {
+ public:
+  ReplicatedScope();
+  ~ReplicatedScope();
+  ReplicatedScope(const ReplicatedScope&) = delete;
+  ReplicatedScope& operator=(const ReplicatedScope&) = delete;
+};
+
+/// Marks a rank's own share of split work (its block of a batch): inside it nothing is split
+/// again, as the other ranks are busy with their own shares. Nests; thread-local.
+class LocalScope {
+ public:
+  LocalScope();
+  ~LocalScope();
+  LocalScope(const LocalScope&) = delete;
+  LocalScope& operator=(const LocalScope&) = delete;
+};
+
+/// Whether work here may be split over the ranks: a job of more than one rank, on the thread
+/// that opened a ReplicatedScope, outside any LocalScope. Code that splits must then be reached
+/// by every rank at the same point, which is what the scope promises.
+[[nodiscard]] bool Splittable();
+
+/// Splits items [0, n) over the ranks in blocks (BlockBegin): this rank calls
+/// `run_block(begin, end)` on its own block inside a LocalScope (it may use threads) and returns
+/// one byte string per item of the block, in order; every rank receives all n strings in index
+/// order. With one rank it is run_block(0, n). An exception from run_block, or a block of the
+/// wrong length, ends the whole job with its message (AbortJob, exit 2): the other ranks would
+/// wait for this rank's results forever.
+[[nodiscard]] std::vector<std::string> MapBlocks(
+    long long n, const std::function<std::vector<std::string>(long long begin, long long end)>& run_block);
 
 /// Waits until every rank has arrived (MPI_Barrier; nothing with one rank). Used to time a
 /// gather apart from the wait for the slowest rank.

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/bytes.h"
+
 namespace quadtune::cost {
 
 const std::vector<std::string>& GoalMetricNames() {
@@ -85,6 +87,75 @@ ScenarioOutcome EvaluateScenario(const model::Airframe& airframe,
   run.metrics.steady_errors.clear();
   out.metrics = std::move(run.metrics);
   return out;
+}
+
+namespace {
+
+// Every field of Metrics, in declaration order. Both directions go through this one list, so
+// a field cannot be written and not read; a field added to Metrics must be added here (the size
+// check below fails the build until it is, and tests/cost/objective_test.cc round-trips a run).
+template <class Io, class M>
+void Fields(Io& io, M& m) {
+  io(m.status), io(m.message), io(m.sim_seconds), io(m.samples), io(m.steady_samples);
+  io(m.rmse_steady), io(m.rmse_steady_axis), io(m.err_max_steady), io(m.dtilde_max_steady);
+  io(m.tautilde_max_steady), io(m.thrust_min), io(m.thrust_max), io(m.thrust_rms);
+  io(m.torque_abs_max), io(m.torque_rms), io(m.tilt_max_deg), io(m.attitude_error_max);
+  io(m.settling_time_attitude), io(m.attitude_settled), io(m.input_overshoot_thrust);
+  io(m.input_overshoot_torque), io(m.saturation_fraction), io(m.saturation_first_time);
+  io(m.saturation_last_time), io(m.thrust_nonpositive_fraction), io(m.rotor_usage_max);
+  io(m.rotor_usage_min), io(m.steady_errors), io(m.actuation.present);
+  io(m.actuation.unallocated_thrust_max), io(m.actuation.unallocated_thrust_rms);
+  io(m.actuation.unallocated_torque_max), io(m.actuation.unallocated_torque_rms);
+  io(m.actuation.limited_fraction), io(m.actuation.rotor_peak_usage);
+}
+// The layout Fields() was written for: 2 strings, 2 vectors, 2 int64, 19 doubles, 8 Vector3d
+// and 2 bools (each padded to 8 bytes). A new field changes the size.
+static_assert(sizeof(Metrics) == 2 * sizeof(std::string) + 2 * sizeof(std::vector<double>) + 2 * 8 +
+                                     8 * (19 + 3 * 8) + 8 + 8,
+              "Metrics changed: add the new field to Fields() in cost/objective.cc");
+
+struct Writer {
+  ByteWriter* w;
+  void operator()(const std::vector<Eigen::Vector3d>& v) const {
+    w->Put(static_cast<std::uint64_t>(v.size()));
+    for (const auto& e : v) w->Put(e);
+  }
+  template <class T>
+  void operator()(const T& v) const { w->Put(v); }
+};
+struct Reader {
+  ByteReader* r;
+  void operator()(std::vector<Eigen::Vector3d>& v) const {
+    std::uint64_t n = 0;
+    r->Get(&n);
+    if (n > (1ull << 40)) throw std::logic_error("bytes: a length beyond the end");
+    v.resize(static_cast<std::size_t>(n));
+    for (auto& e : v) r->Get(&e);
+  }
+  template <class T>
+  void operator()(T& v) const { r->Get(&v); }
+};
+
+}  // namespace
+
+std::string PackOutcome(const ScenarioOutcome& o) {
+  ByteWriter w;
+  w.Put(o.scenario);
+  Writer io{&w};
+  Fields(io, o.metrics);
+  w.Put(o.residuals);
+  return w.bytes();
+}
+
+ScenarioOutcome UnpackOutcome(const std::string& bytes) {
+  ScenarioOutcome o;
+  ByteReader r(bytes);
+  r.Get(&o.scenario);
+  Reader io{&r};
+  Fields(io, o.metrics);
+  r.Get(&o.residuals);
+  r.ExpectEnd();
+  return o;
 }
 
 ObjectiveResult Aggregate(std::vector<ScenarioOutcome> outcomes, const ObjectiveOptions& o) {

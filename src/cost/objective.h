@@ -56,6 +56,11 @@ struct ScenarioOutcome {
   std::vector<double> residuals;  ///< Decimated steady e_p samples, |r|^2 ~ rmse^2.
 };
 
+/// A scenario's outcome as bytes and back, every field bit for bit (common/bytes.h): how an
+/// outcome computed on another rank of an MPI job reaches the aggregation (tune/problem_objective.cc).
+[[nodiscard]] std::string PackOutcome(const ScenarioOutcome& o);
+[[nodiscard]] ScenarioOutcome UnpackOutcome(const std::string& bytes);
+
 struct GoalValue {
   std::string metric;
   double value = 0.0;       ///< Worst or mean over scenarios, in the metric's unit.

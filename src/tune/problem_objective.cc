@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "certify/goal.h"
+#include "cluster/cluster.h"
 
 namespace quadtune::tune {
 
@@ -101,10 +102,29 @@ Evaluation EvaluateGains(const cost::ObjectiveProblem& p, const control::Control
   // Scenario i writes outcomes[i]; the aggregation afterwards runs in scenario order, so the
   // result is the same for any thread count.
   const bool par = parallel && n > 1 && !omp_in_parallel();
-#pragma omp parallel for schedule(dynamic, 1) if (par)
-  for (int i = 0; i < n; ++i) {
-    outcomes[static_cast<std::size_t>(i)] = cost::EvaluateScenario(
-        p.airframe, *controller, p.scenarios[static_cast<std::size_t>(i)], p.simulation, p.metrics);
+  auto run = [&](int begin, int end, cost::ScenarioOutcome* out) {
+#pragma omp parallel for schedule(dynamic, 1) if (par && end - begin > 1)
+    for (int i = begin; i < end; ++i) {
+      out[i - begin] = cost::EvaluateScenario(p.airframe, *controller,
+                                              p.scenarios[static_cast<std::size_t>(i)],
+                                              p.simulation, p.metrics);
+    }
+  };
+  if (n > 1 && cluster::Splittable()) {
+    // Every rank of the job evaluates these gains at this point (a ReplicatedScope: a search
+    // step of tune or stress). The scenarios -- robust tuning's members among them -- are split
+    // over the ranks and their outcomes gathered bit for bit, so the aggregation below sees
+    // what one process would compute.
+    const std::vector<std::string> all = cluster::MapBlocks(n, [&](long long first, long long last) {
+      std::vector<cost::ScenarioOutcome> part(static_cast<std::size_t>(last - first));
+      run(static_cast<int>(first), static_cast<int>(last), part.data());
+      std::vector<std::string> bytes;
+      for (const auto& o : part) bytes.push_back(cost::PackOutcome(o));
+      return bytes;
+    });
+    for (int i = 0; i < n; ++i) outcomes[static_cast<std::size_t>(i)] = cost::UnpackOutcome(all[static_cast<std::size_t>(i)]);
+  } else {
+    run(0, n, outcomes.data());
   }
   cost::ObjectiveResult r = cost::Aggregate(std::move(outcomes), p.objective);
   e.cost = r.cost;

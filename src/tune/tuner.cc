@@ -16,6 +16,7 @@
 #include <nlopt.hpp>
 
 #include "cluster/cluster.h"
+#include "common/bytes.h"
 #include "common/random.h"
 #include "tune/cmaes.h"
 #include "tune/parallel.h"
@@ -103,53 +104,30 @@ bool StopRequested(const Shared& s) {
 /// An Evaluation as bytes, every double bit for bit (NaN and infinities included), for the
 /// gather of a batch over the ranks of an MPI job; UnpackEvaluation reverses it.
 std::string PackEvaluation(const Evaluation& e) {
-  std::string out;
-  auto put = [&out](const void* p, std::size_t n) { out.append(static_cast<const char*>(p), n); };
-  auto vec = [&](const std::vector<double>& v) {
-    const std::uint64_t n = v.size();
-    put(&n, sizeof n);
-    put(v.data(), n * sizeof(double));
-  };
-  put(&e.cost, sizeof e.cost);
-  const char feasible = e.feasible ? 1 : 0;
-  put(&feasible, 1);
-  vec(e.constraints);
-  vec(e.residuals);
-  vec(e.pareto);
-  vec(e.terms);
-  const std::uint64_t n = e.detail.size();
-  put(&n, sizeof n);
-  out += e.detail;
-  return out;
+  ByteWriter w;
+  w.Put(e.cost);
+  w.Put(static_cast<char>(e.feasible ? 1 : 0));
+  w.Put(e.constraints);
+  w.Put(e.residuals);
+  w.Put(e.pareto);
+  w.Put(e.terms);
+  w.Put(e.detail);
+  return w.bytes();
 }
 
 Evaluation UnpackEvaluation(const std::string& in) {
   Evaluation e;
-  std::size_t at = 0;
-  auto get = [&](void* p, std::size_t n) {
-    if (at + n > in.size()) throw std::logic_error("tune: a gathered evaluation is cut short");
-    std::memcpy(p, in.data() + at, n);
-    at += n;
-  };
-  auto vec = [&](std::vector<double>* v) {
-    std::uint64_t n = 0;
-    get(&n, sizeof n);
-    if (n > in.size()) throw std::logic_error("tune: a gathered evaluation is damaged");
-    v->resize(static_cast<std::size_t>(n));
-    get(v->data(), static_cast<std::size_t>(n) * sizeof(double));
-  };
-  get(&e.cost, sizeof e.cost);
+  ByteReader r(in);
+  r.Get(&e.cost);
   char feasible = 0;
-  get(&feasible, 1);
+  r.Get(&feasible);
   e.feasible = feasible != 0;
-  vec(&e.constraints);
-  vec(&e.residuals);
-  vec(&e.pareto);
-  vec(&e.terms);
-  std::uint64_t n = 0;
-  get(&n, sizeof n);
-  if (at + n != in.size()) throw std::logic_error("tune: a gathered evaluation is damaged");
-  e.detail.assign(in, at, static_cast<std::size_t>(n));
+  r.Get(&e.constraints);
+  r.Get(&e.residuals);
+  r.Get(&e.pareto);
+  r.Get(&e.terms);
+  r.Get(&e.detail);
+  r.ExpectEnd();
   return e;
 }
 
@@ -200,38 +178,28 @@ class StartContext {
       if (!got[static_cast<std::size_t>(k)]) todo.push_back(k);
     std::vector<Evaluation> fresh(todo.size());
     // In an MPI job the points are split over the ranks (contiguous blocks) and the results
-    // gathered bit for bit (cluster.h): every rank then commits the same evaluations in the
-    // same order, as one process would. The starts run in series there (Tune), so this is the
-    // main thread.
-    const int ranks = cluster::Size();
+    // gathered bit for bit (cluster::MapBlocks): every rank then commits the same evaluations
+    // in the same order, as one process would. The starts run in series there (Tune), so this
+    // is the main thread; inside its block a rank's objectives split nothing further.
     const int n_todo = static_cast<int>(todo.size());
-    const int begin = static_cast<int>(cluster::BlockBegin(n_todo, cluster::Rank(), ranks));
-    const int end = static_cast<int>(cluster::BlockBegin(n_todo, cluster::Rank() + 1, ranks));
-    const int t = std::min<int>(threads_, end - begin);
     // With several points in flight each objective runs its scenarios serially.
-    auto run = [&] {
+    auto run = [&](int begin, int end) {
+      const int t = std::min<int>(threads_, end - begin);
       ParallelFor(end - begin, t, [&](int j) {
         const auto k = static_cast<std::size_t>(todo[static_cast<std::size_t>(begin + j)]);
         fresh[static_cast<std::size_t>(begin + j)] =
             s_->objective(s_->space.ToPhysical(us[k]), parallel_ok_ && t <= 1);
       });
     };
-    if (ranks == 1) {
-      run();
+    if (cluster::Size() == 1) {
+      run(0, n_todo);
     } else {
-      try {
-        run();
-      } catch (const std::exception& e) {
-        cluster::AbortJob(e.what(), 2);  // the other ranks would wait for these results
-      }
-      std::vector<std::string> mine;
-      for (int j = begin; j < end; ++j) mine.push_back(PackEvaluation(fresh[static_cast<std::size_t>(j)]));
-      const std::vector<std::string> all = cluster::AllGatherStrings(mine);
-      if (static_cast<int>(all.size()) != n_todo) {
-        cluster::AbortJob("tune: a batch gathered " + std::to_string(all.size()) + " evaluations of " +
-                              std::to_string(n_todo) + " (the ranks have drifted apart)",
-                          2);
-      }
+      const std::vector<std::string> all = cluster::MapBlocks(n_todo, [&](long long b, long long e) {
+        run(static_cast<int>(b), static_cast<int>(e));
+        std::vector<std::string> mine;
+        for (long long j = b; j < e; ++j) mine.push_back(PackEvaluation(fresh[static_cast<std::size_t>(j)]));
+        return mine;
+      });
       for (int j = 0; j < n_todo; ++j) {
         fresh[static_cast<std::size_t>(j)] = UnpackEvaluation(all[static_cast<std::size_t>(j)]);
       }
@@ -725,6 +693,9 @@ TuneSummary Tune(const ObjectiveFn& objective, const SearchSpace& space, const E
   // In an MPI job the starts run in series on the main thread, each batch split over the
   // ranks (EvaluateBatch); the results do not depend on it.
   const bool parallel_starts = starts > 1 && threads > 1 && cluster::Size() == 1;
+  // Every rank runs this search alike: an evaluation of one point (a local solver's step) may
+  // split its scenarios over the ranks (tune/problem_objective.cc).
+  const cluster::ReplicatedScope replicated;
   // ParallelFor carries an exception out of the parallel region (a journal of another run
   // throws InputError from Replay): the error reaches the caller instead of terminating.
   ParallelFor(starts, parallel_starts ? threads : 1, [&](int i) {
