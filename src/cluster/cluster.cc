@@ -230,7 +230,12 @@ std::vector<std::string> MapBlocks(
     long long n, const std::function<std::vector<std::string>(long long begin, long long end)>& run_block) {
   if (g_size == 1) {
     LocalScope local;
-    return run_block(0, n);
+    std::vector<std::string> all = run_block(0, n);
+    if (static_cast<long long>(all.size()) != n) {
+      throw std::logic_error("cluster: a block of " + std::to_string(n) + " items gave " +
+                             std::to_string(all.size()) + " results");
+    }
+    return all;
   }
   const long long begin = BlockBegin(n, g_rank, g_size), end = BlockBegin(n, g_rank + 1, g_size);
   std::vector<std::string> mine;

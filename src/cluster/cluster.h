@@ -84,7 +84,8 @@ class LocalScope {
 /// one byte string per item of the block, in order; every rank receives all n strings in index
 /// order. With one rank it is run_block(0, n). An exception from run_block, or a block of the
 /// wrong length, ends the whole job with its message (AbortJob, exit 2): the other ranks would
-/// wait for this rank's results forever.
+/// wait for this rank's results forever. With one rank the exception propagates (a wrong length
+/// is std::logic_error).
 [[nodiscard]] std::vector<std::string> MapBlocks(
     long long n, const std::function<std::vector<std::string>(long long begin, long long end)>& run_block);
 

@@ -46,7 +46,9 @@ class ByteWriter {
 /// bytes come from the same binary.
 class ByteReader {
  public:
+  /// Reads `in` in place: it must outlive the reader (a temporary is refused).
   explicit ByteReader(const std::string& in) : in_(in) {}
+  explicit ByteReader(std::string&&) = delete;
   template <class T>
   void Get(T* v) {
     static_assert(std::is_trivially_copyable_v<T> && !std::is_pointer_v<T>);

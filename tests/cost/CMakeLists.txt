@@ -1,1 +1,2 @@
 quadtune_add_test(cost_metrics_test SOURCES metrics_test.cc LIBS quadtune::cost)
+quadtune_add_test(cost_outcome_bytes_test SOURCES outcome_bytes_test.cc LIBS quadtune::cost quadtune::control quadtune::test_utils)

@@ -219,6 +219,30 @@ TEST(MpiCli, ARankThatDiesEndsTheJobAndNothingIsWritten) {
   EXPECT_FALSE(fs::exists(run / "o" / "worst.yaml"));
 }
 
+// The members of one robust-tuning evaluation are split over the ranks: this search has no
+// batch (NLopt and Ceres stages evaluate one point at a time), so the only work rank 1 can be
+// given is its share of each evaluation's scenarios (the problem's and the member's). Killed
+// where that share is done (cluster::FaultPoint), it ends the job; a rank that merely followed
+// the search would never get there and the tune would succeed.
+TEST(MpiCli, ARobustEvaluationSplitsItsMembersOverTheRanks) {
+  TempDir run, cap;
+  const ProcessResult r = Mpirun(2, {"tune", kProblem, "--threads", "1", "--quiet", "--no-report",
+                                     "--out", (run / "o").string()},
+                                 cap.path(), "QUADTUNE_FAULT_KILL_RANK=1");
+  ASSERT_TRUE(r.exited) << r.Describe();
+  EXPECT_NE(r.exit_code, 0) << r.Describe();
+  EXPECT_NE(r.exit_code, 124) << "the job hung: " << r.Describe();
+  EXPECT_FALSE(fs::exists(run / "o" / "tune.json"));
+  // The same run without the planted fault finishes (the test above checks its bytes).
+  TempDir ok;
+  const ProcessResult fine = Mpirun(2, {"tune", kProblem, "--threads", "1", "--quiet", "--no-report",
+                                        "--out", (ok / "o").string()},
+                                    cap.path());
+  ASSERT_TRUE(fine.exited) << fine.Describe();
+  EXPECT_LE(fine.exit_code, 1) << fine.Describe();
+  EXPECT_TRUE(fs::exists(ok / "o" / "tune.json"));
+}
+
 /// Starts `command` (a shell command line) as a child, waits until `journal` holds more than
 /// `lines` lines, and sends `signal` to it; returns once it has ended. False if it finished first.
 /// With `kill_pattern` (an extended regular expression), the signal goes to every process
