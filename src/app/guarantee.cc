@@ -120,7 +120,7 @@ GuaranteeResult RunGuarantee(const GuaranteeInput& in) {
     } catch (const std::exception& e) {
       cluster::AbortJob(e.what(), 2);
     }
-    cluster::FaultPoint();
+    cluster::FaultPoint("members");
     const auto b1 = std::chrono::steady_clock::now();
     r.block_seconds = std::chrono::duration<double>(b1 - b0).count();
     // Per member: its margins, then the binding requirement (an index, exact in a double).

@@ -91,7 +91,7 @@ std::vector<ParameterSensitivity> GoalSensitivities(const cost::ObjectiveProblem
   };
   const auto n = static_cast<long long>(points.size());
   const std::vector<std::string> results =
-      cluster::Splittable() ? cluster::MapBlocks(n, evaluate) : evaluate(0, n);
+      cluster::Splittable() ? cluster::MapBlocks(n, "sensitivity", evaluate) : evaluate(0, n);
   auto normalized_at = [&](std::size_t k) {
     std::vector<double> v;
     ByteReader r(results[k]);

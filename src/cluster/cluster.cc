@@ -184,9 +184,11 @@ void AbortJob(const std::string& message, int code) {
   std::_Exit(code);
 }
 
-void FaultPoint() {
+void FaultPoint(const char* work) {
   const char* kill_rank = std::getenv("QUADTUNE_FAULT_KILL_RANK");
-  if (kill_rank != nullptr && std::to_string(g_rank) == kill_rank) ::kill(::getpid(), SIGKILL);
+  if (kill_rank == nullptr || std::to_string(g_rank) != kill_rank) return;
+  const char* at = std::getenv("QUADTUNE_FAULT_AT");
+  if (at == nullptr || *at == '\0' || std::strcmp(at, work) == 0) ::kill(::getpid(), SIGKILL);
 }
 
 std::vector<double> AllGatherBlocks(const std::vector<double>& mine, long long n, int per_item) {
@@ -227,7 +229,7 @@ LocalScope::~LocalScope() { --t_local; }
 bool Splittable() { return g_size > 1 && t_replicated > 0 && t_local == 0; }
 
 std::vector<std::string> MapBlocks(
-    long long n, const std::function<std::vector<std::string>(long long begin, long long end)>& run_block) {
+    long long n, const char* work, const std::function<std::vector<std::string>(long long begin, long long end)>& run_block) {
   if (g_size == 1) {
     LocalScope local;
     std::vector<std::string> all = run_block(0, n);
@@ -250,7 +252,7 @@ std::vector<std::string> MapBlocks(
                  std::to_string(mine.size()) + " results",
              2);
   }
-  FaultPoint();
+  FaultPoint(work);
   std::vector<std::string> all = AllGatherStrings(mine);
   if (static_cast<long long>(all.size()) != n) {
     AbortJob("cluster: " + std::to_string(all.size()) + " results gathered for " + std::to_string(n) +

@@ -79,7 +79,7 @@ class LocalScope {
 /// by every rank at the same point, which is what the scope promises.
 [[nodiscard]] bool Splittable();
 
-/// Splits items [0, n) over the ranks in blocks (BlockBegin): this rank calls
+/// Splits items [0, n) over the ranks in blocks (BlockBegin), `work` naming them (FaultPoint): this rank calls
 /// `run_block(begin, end)` on its own block inside a LocalScope (it may use threads) and returns
 /// one byte string per item of the block, in order; every rank receives all n strings in index
 /// order. With one rank it is run_block(0, n). An exception from run_block, or a block of the
@@ -87,7 +87,7 @@ class LocalScope {
 /// wait for this rank's results forever. With one rank the exception propagates (a wrong length
 /// is std::logic_error).
 [[nodiscard]] std::vector<std::string> MapBlocks(
-    long long n, const std::function<std::vector<std::string>(long long begin, long long end)>& run_block);
+    long long n, const char* work, const std::function<std::vector<std::string>(long long begin, long long end)>& run_block);
 
 /// Waits until every rank has arrived (MPI_Barrier; nothing with one rank). Used to time a
 /// gather apart from the wait for the slowest rank.
@@ -117,8 +117,10 @@ void GoSolo();
 [[noreturn]] void AbortJob(const std::string& message, int code);
 
 /// The test hook of docs/cluster.md: when the environment sets QUADTUNE_FAULT_KILL_RANK to this
-/// process's rank, the process kills itself (SIGKILL) here, as a crashed node would. Called
-/// where a distributed loop has done its work and is about to communicate.
-void FaultPoint();
+/// process's rank, the process kills itself (SIGKILL) here, as a crashed node would -- at any
+/// fault point, or, when QUADTUNE_FAULT_AT is set, only where `work` (what the split work is:
+/// "members", "points", "scenarios", "starts", "sensitivity") equals it. Called where a
+/// distributed loop has done its work and is about to communicate.
+void FaultPoint(const char* work);
 
 }  // namespace quadtune::cluster

@@ -115,7 +115,7 @@ Evaluation EvaluateGains(const cost::ObjectiveProblem& p, const control::Control
     // step of tune or stress). The scenarios -- robust tuning's members among them -- are split
     // over the ranks and their outcomes gathered bit for bit, so the aggregation below sees
     // what one process would compute.
-    const std::vector<std::string> all = cluster::MapBlocks(n, [&](long long first, long long last) {
+    const std::vector<std::string> all = cluster::MapBlocks(n, "scenarios", [&](long long first, long long last) {
       std::vector<cost::ScenarioOutcome> part(static_cast<std::size_t>(last - first));
       run(static_cast<int>(first), static_cast<int>(last), part.data());
       std::vector<std::string> bytes;

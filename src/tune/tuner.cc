@@ -93,12 +93,16 @@ struct Shared {
   /// flags after each committed evaluation (the same point on every rank), so all ranks stop
   /// at the same evaluation and none waits for a batch the others never start.
   bool job_stop = false;
+  /// Whether the ranks agree on the stop after each evaluation: while they all run the same
+  /// search (starts in series). False while each rank runs its own starts, which then stop on
+  /// their own flag, the ranks agreeing once their starts are done (Tune).
+  bool agreed = true;
 };
 
 /// Whether the search stops: the local flag in one process, the agreed one in a job.
 bool StopRequested(const Shared& s) {
-  if (cluster::Size() > 1) return s.job_stop;
-  return s.stop != nullptr && s.stop->load();
+  if (cluster::Size() > 1 && s.agreed) return s.job_stop;
+  return s.job_stop || (s.stop != nullptr && s.stop->load());
 }
 
 /// An Evaluation as bytes, every double bit for bit (NaN and infinities included), for the
@@ -130,6 +134,113 @@ Evaluation UnpackEvaluation(const std::string& in) {
   r.ExpectEnd();
   return e;
 }
+
+void PackRecord(const EvaluationRecord& r, ByteWriter* w) {
+  w->Put(r.start);
+  w->Put(r.index);
+  w->Put(r.stage);
+  w->Put(std::vector<double>(r.u.data(), r.u.data() + r.u.size()));
+  w->Put(PackEvaluation(r.evaluation));
+}
+
+EvaluationRecord UnpackRecord(ByteReader* r) {
+  EvaluationRecord rec;
+  r->Get(&rec.start);
+  r->Get(&rec.index);
+  r->Get(&rec.stage);
+  std::vector<double> u;
+  r->Get(&u);
+  rec.u = Eigen::Map<const Eigen::VectorXd>(u.data(), static_cast<Eigen::Index>(u.size()));
+  std::string e;
+  r->Get(&e);
+  rec.evaluation = UnpackEvaluation(e);
+  return rec;
+}
+
+void PackRecords(const std::vector<EvaluationRecord>& v, ByteWriter* w) {
+  w->Put(static_cast<std::uint64_t>(v.size()));
+  for (const auto& r : v) PackRecord(r, w);
+}
+
+std::vector<EvaluationRecord> UnpackRecords(ByteReader* r) {
+  std::uint64_t n = 0;
+  r->Get(&n);
+  std::vector<EvaluationRecord> v;
+  for (std::uint64_t i = 0; i < n; ++i) v.push_back(UnpackRecord(r));
+  return v;
+}
+
+/// One start of an MPI job whose starts are split over the ranks, as bytes: its result, its
+/// history, and the records it made that rank 0 has yet to journal (a follower's).
+std::string PackStart(const StartResult& s, const std::vector<EvaluationRecord>& history,
+                      const std::vector<EvaluationRecord>& unjournaled) {
+  ByteWriter w;
+  w.Put(s.seed);
+  w.Put(static_cast<std::uint64_t>(s.stages.size()));
+  for (const StageResult& st : s.stages) {
+    w.Put(st.algorithm);
+    w.Put(st.evaluations);
+    w.Put(st.termination);
+    w.Put(st.best_cost);
+  }
+  w.Put(std::vector<double>(s.best_u.data(), s.best_u.data() + s.best_u.size()));
+  w.Put(s.best_cost);
+  w.Put(static_cast<char>(s.feasible ? 1 : 0));
+  w.Put(s.evaluations);
+  w.Put(s.replayed);
+  PackRecords(history, &w);
+  PackRecords(unjournaled, &w);
+  return w.bytes();
+}
+
+void UnpackStart(const std::string& bytes, StartResult* s, std::vector<EvaluationRecord>* history,
+                 std::vector<EvaluationRecord>* unjournaled) {
+  ByteReader r(bytes);
+  r.Get(&s->seed);
+  std::uint64_t n = 0;
+  r.Get(&n);
+  s->stages.assign(static_cast<std::size_t>(std::min<std::uint64_t>(n, bytes.size())), StageResult{});
+  for (StageResult& st : s->stages) {
+    r.Get(&st.algorithm);
+    r.Get(&st.evaluations);
+    r.Get(&st.termination);
+    r.Get(&st.best_cost);
+  }
+  std::vector<double> u;
+  r.Get(&u);
+  s->best_u = Eigen::Map<const Eigen::VectorXd>(u.data(), static_cast<Eigen::Index>(u.size()));
+  r.Get(&s->best_cost);
+  char feasible = 0;
+  r.Get(&feasible);
+  s->feasible = feasible != 0;
+  r.Get(&s->evaluations);
+  r.Get(&s->replayed);
+  *history = UnpackRecords(&r);
+  *unjournaled = UnpackRecords(&r);
+  r.ExpectEnd();
+}
+
+/// A follower's journal while the starts are split over the ranks: Replay answers from the
+/// journal every rank has read; Record keeps the record, per start, for rank 0 to write after
+/// the gather (in start order, as a single process running the starts in series writes them).
+class HeldRecords final : public EvaluationLog {
+ public:
+  HeldRecords(EvaluationLog* journal, int starts)
+      : journal_(journal), held_(static_cast<std::size_t>(starts)) {}
+  std::optional<Evaluation> Replay(int start, int index, const Eigen::VectorXd& u) override {
+    return journal_ != nullptr ? journal_->Replay(start, index, u) : std::nullopt;
+  }
+  void Record(const EvaluationRecord& record) override {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    held_.at(static_cast<std::size_t>(record.start)).push_back(record);
+  }
+  const std::vector<EvaluationRecord>& Of(int start) const { return held_.at(static_cast<std::size_t>(start)); }
+
+ private:
+  EvaluationLog* journal_;
+  std::mutex mutex_;
+  std::vector<std::vector<EvaluationRecord>> held_;
+};
 
 /// One start's sequential state. Every evaluation goes through Evaluate().
 class StartContext {
@@ -191,10 +302,10 @@ class StartContext {
             s_->objective(s_->space.ToPhysical(us[k]), parallel_ok_ && t <= 1);
       });
     };
-    if (cluster::Size() == 1) {
+    if (!cluster::Splittable()) {
       run(0, n_todo);
     } else {
-      const std::vector<std::string> all = cluster::MapBlocks(n_todo, [&](long long b, long long e) {
+      const std::vector<std::string> all = cluster::MapBlocks(n_todo, "points", [&](long long b, long long e) {
         run(static_cast<int>(b), static_cast<int>(e));
         std::vector<std::string> mine;
         for (long long j = b; j < e; ++j) mine.push_back(PackEvaluation(fresh[static_cast<std::size_t>(j)]));
@@ -253,7 +364,7 @@ class StartContext {
     }
     cache_.insert(cache_.begin(), {u, std::move(e)});
     if (cache_.size() > 4) cache_.pop_back();
-    if (cluster::Size() > 1 && !s_->job_stop) {
+    if (cluster::Size() > 1 && s_->agreed && !s_->job_stop) {
       s_->job_stop = !cluster::AllAgree(!(s_->stop != nullptr && s_->stop->load()));
     }
     return cache_.front().second;
@@ -677,6 +788,10 @@ TuneSummary Tune(const ObjectiveFn& objective, const SearchSpace& space, const E
   summary.threads = threads;
   summary.starts.resize(static_cast<std::size_t>(starts));
   std::vector<std::vector<EvaluationRecord>> histories(static_cast<std::size_t>(starts));
+  // Every rank of an MPI job runs this search alike: an evaluation of one point (the initial
+  // point, a local solver's step) may split its scenarios over the ranks
+  // (tune/problem_objective.cc), and a batch its points (EvaluateBatch).
+  const cluster::ReplicatedScope replicated;
   // The initial point, evaluated once (start -1), seeds every start's local stages.
   StartResult initial_result;
   StageResult initial_stage{.algorithm = "initial"};
@@ -687,21 +802,11 @@ TuneSummary Tune(const ObjectiveFn& objective, const SearchSpace& space, const E
   initial.Evaluate(u0);
   const Evaluation initial_eval = initial.best();
   const int n_constraints = static_cast<int>(initial_eval.constraints.size());
-  // Parallel over starts when there are several; otherwise the objective may use the threads.
-  // Dynamic: starts take unequal time (an adaptive step count per gain set, early stops), so a
-  // thread that is done takes the next start. Results do not depend on which thread runs which.
-  // In an MPI job the starts run in series on the main thread, each batch split over the
-  // ranks (EvaluateBatch); the results do not depend on it.
-  const bool parallel_starts = starts > 1 && threads > 1 && cluster::Size() == 1;
-  // Every rank runs this search alike: an evaluation of one point (a local solver's step) may
-  // split its scenarios over the ranks (tune/problem_objective.cc).
-  const cluster::ReplicatedScope replicated;
-  // ParallelFor carries an exception out of the parallel region (a journal of another run
-  // throws InputError from Replay): the error reaches the caller instead of terminating.
-  ParallelFor(starts, parallel_starts ? threads : 1, [&](int i) {
+  // Start i with `start_threads` threads for its objective and batches.
+  auto run_start = [&](int i, int start_threads) {
     StartResult& result = summary.starts[static_cast<std::size_t>(i)];
     result.seed = SplitSeed(options.seed, static_cast<std::uint64_t>(i));
-    StartContext ctx(&shared, i, parallel_starts ? 1 : threads, &result);
+    StartContext ctx(&shared, i, start_threads, &result);
     result.stages.resize(options.stages.size());
     for (std::size_t s = 0; s < options.stages.size(); ++s) {
       StageResult& r = result.stages[s];
@@ -730,7 +835,56 @@ TuneSummary Tune(const ObjectiveFn& objective, const SearchSpace& space, const E
     result.feasible = ctx.best().feasible;
     histories[static_cast<std::size_t>(i)] = std::move(ctx.history());
     if (ctx.error() != nullptr) std::rethrow_exception(ctx.error());
-  });
+  };
+  // In an MPI job with at least as many starts as ranks, each rank runs its own block of starts
+  // (cluster::MapBlocks), on its threads as a single process would, and the starts' results
+  // and histories are gathered bit for bit; a follower's records wait for rank 0, which
+  // journals them after the gather in start order. Fewer starts than ranks: the starts run in
+  // series on every rank alike, each evaluation split over the ranks instead.
+  const bool split_starts = cluster::Splittable() && starts >= cluster::Size();
+  if (!split_starts) {
+    // Parallel over starts when there are several; otherwise the objective may use the
+    // threads. Dynamic: starts take unequal time (an adaptive step count per gain set, early
+    // stops), so a thread that is done takes the next start. Results do not depend on which
+    // thread runs which. ParallelFor carries an exception out of the parallel region (a
+    // journal of another run throws InputError from Replay) to the caller.
+    const bool parallel_starts = starts > 1 && threads > 1 && cluster::Size() == 1;
+    ParallelFor(starts, parallel_starts ? threads : 1,
+                [&](int i) { run_start(i, parallel_starts ? 1 : threads); });
+  } else {
+    shared.agreed = false;
+    HeldRecords held(log, starts);
+    if (!cluster::IsWriter()) shared.log = &held;
+    const std::vector<std::string> all = cluster::MapBlocks(starts, "starts", [&](long long b, long long e) {
+      const int n = static_cast<int>(e - b);
+      const bool parallel = n > 1 && threads > 1;
+      ParallelFor(n, parallel ? threads : 1,
+                  [&](int k) { run_start(static_cast<int>(b) + k, parallel ? 1 : threads); });
+      std::vector<std::string> out;
+      for (auto i = static_cast<int>(b); i < static_cast<int>(e); ++i) {
+        out.push_back(PackStart(summary.starts[static_cast<std::size_t>(i)],
+                                histories[static_cast<std::size_t>(i)], held.Of(i)));
+      }
+      return out;
+    });
+    shared.log = log;
+    for (int i = 0; i < starts; ++i) {
+      std::vector<EvaluationRecord> unjournaled;
+      UnpackStart(all[static_cast<std::size_t>(i)], &summary.starts[static_cast<std::size_t>(i)],
+                  &histories[static_cast<std::size_t>(i)], &unjournaled);
+      if (!cluster::IsWriter() || log == nullptr) continue;
+      for (const EvaluationRecord& rec : unjournaled) {
+        try {
+          log->Record(rec);
+        } catch (const InputError& failed) {  // the followers wait at the next collective
+          cluster::AbortJob(failed.what(), 2);
+        }
+      }
+    }
+    // The stop the job agrees on, now that every rank's starts are done.
+    shared.job_stop = !cluster::AllAgree(!StopRequested(shared));
+    shared.agreed = true;
+  }
   // Serial reductions in start order.
   summary.history = std::move(initial.history());
   for (auto& h : histories) {

@@ -37,11 +37,14 @@ for rep in $(seq 1 "$reps"); do
     echo "mpi_scaling.sh: rep $rep, $ranks ranks: $(tail -1 "$log" | cut -f3) s"
   done
 done
-# Tuning: the default search (each CMA-ES generation split over the ranks; the local stage
-# and the analysis after the search are not) and robust tuning of the smoke class (rounds of
-# tune and stress), wall time from outside; TUNE_PROBLEM and ROBUST_PROBLEM override them.
+# Tuning: the default search (each CMA-ES generation split over the ranks; a single point of
+# its minimax stage has one scenario, which cannot be split) and robust tuning of the envelope
+# problem (rounds of tune and stress; each evaluation runs the problem's scenarios and 4
+# members', split over the ranks), wall time from outside; TUNE_PROBLEM, ROBUST_PROBLEM and
+# ROBUST_BUDGET override them.
 tune_problem=${TUNE_PROBLEM:-problems/quad_450.yaml}
-robust_problem=${ROBUST_PROBLEM:-tests/data/assure/smoke_class.yaml}
+robust_problem=${ROBUST_PROBLEM:-problems/quad_450_envelope.yaml}
+robust_budget=${ROBUST_BUDGET:-60}
 printf 'what\tranks\trep\twall_s\tevaluations\n' > "$out/tune.tsv"
 for rep in $(seq 1 "$reps"); do
   for what in default robust; do
@@ -50,7 +53,7 @@ for rep in $(seq 1 "$reps"); do
       if [ "$ranks" = plain ]; then cmd=("$bin"); else
         cmd=("$mpirun" --allow-run-as-root --oversubscribe -np "$ranks" "$bin"); fi
       if [ "$what" = default ]; then args=(tune "$tune_problem" --budget 200); else
-        args=(tune "$robust_problem"); fi
+        args=(tune "$robust_problem" --budget "$robust_budget"); fi
       t0=$(date +%s.%N)
       "${cmd[@]}" "${args[@]}" --threads 1 --quiet --no-report --force --out "$dir" > /dev/null 2>&1 || true
       t1=$(date +%s.%N)
@@ -80,4 +83,12 @@ cmp -s <(python3 -c "import json,sys; j=json.load(open(sys.argv[1])); [j.pop(k) 
        <(python3 -c "import json,sys; j=json.load(open(sys.argv[1])); [j.pop(k) for k in ('wall_seconds','threads')]; print(json.dumps(j, sort_keys=True))" "$out/run_4/guarantee.json") \
   && echo "mpi_scaling.sh: 4 ranks gave the plain run's guarantee.json (timings aside)" \
   || { echo "mpi_scaling.sh: 4 ranks and the plain run differ" >&2; exit 1; }
+untimed() { python3 -c "import json,sys; j=json.load(open(sys.argv[1])); [j.pop(k, None) for k in ('wall_seconds','threads','cpu_seconds')]; print(json.dumps(j, sort_keys=True))" "$1"; }
+for what in default robust; do
+  for ranks in 2 4; do
+    cmp -s <(untimed "$out/tune_${what}_plain/tune.json") <(untimed "$out/tune_${what}_$ranks/tune.json") \
+      && echo "mpi_scaling.sh: $what tuning at $ranks ranks gave the plain run's tune.json (timings aside)" \
+      || { echo "mpi_scaling.sh: $what tuning at $ranks ranks and the plain run differ" >&2; exit 1; }
+  done
+done
 nproc > "$out/cores.txt"

@@ -36,7 +36,7 @@ TEST(Cluster, AJobOfOneIsNeverSplittableWhateverTheScopes) {
 
 TEST(Cluster, MapBlocksWithOneRankRunsEveryItemAsOneBlock) {
   std::vector<std::pair<long long, long long>> calls;
-  const std::vector<std::string> out = MapBlocks(5, [&](long long b, long long e) {
+  const std::vector<std::string> out = MapBlocks(5, "items", [&](long long b, long long e) {
     calls.emplace_back(b, e);
     std::vector<std::string> v;
     for (long long i = b; i < e; ++i) v.push_back(std::to_string(i * i));
@@ -45,16 +45,16 @@ TEST(Cluster, MapBlocksWithOneRankRunsEveryItemAsOneBlock) {
   ASSERT_EQ(calls.size(), 1u);
   EXPECT_EQ(calls[0], (std::pair<long long, long long>(0, 5)));
   EXPECT_EQ(out, (std::vector<std::string>{"0", "1", "4", "9", "16"}));
-  EXPECT_TRUE(MapBlocks(0, [](long long, long long) { return std::vector<std::string>(); }).empty());
+  EXPECT_TRUE(MapBlocks(0, "items", [](long long, long long) { return std::vector<std::string>(); }).empty());
 }
 
 TEST(Cluster, MapBlocksWithOneRankPassesFailuresOn) {
-  EXPECT_THROW((void)MapBlocks(3, [](long long, long long) -> std::vector<std::string> {
+  EXPECT_THROW((void)MapBlocks(3, "items", [](long long, long long) -> std::vector<std::string> {
                  throw std::runtime_error("planted");
                }),
                std::runtime_error);
   // A block that returns the wrong number of results is a programming error.
-  EXPECT_THROW((void)MapBlocks(3, [](long long, long long) { return std::vector<std::string>(2); }),
+  EXPECT_THROW((void)MapBlocks(3, "items", [](long long, long long) { return std::vector<std::string>(2); }),
                std::logic_error);
 }
 

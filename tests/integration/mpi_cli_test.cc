@@ -219,28 +219,42 @@ TEST(MpiCli, ARankThatDiesEndsTheJobAndNothingIsWritten) {
   EXPECT_FALSE(fs::exists(run / "o" / "worst.yaml"));
 }
 
-// The members of one robust-tuning evaluation are split over the ranks: this search has no
-// batch (NLopt and Ceres stages evaluate one point at a time), so the only work rank 1 can be
-// given is its share of each evaluation's scenarios (the problem's and the member's). Killed
-// where that share is done (cluster::FaultPoint), it ends the job; a rank that merely followed
-// the search would never get there and the tune would succeed.
-TEST(MpiCli, ARobustEvaluationSplitsItsMembersOverTheRanks) {
+/// `quadtune ARGS --out DIR` at `ranks` ranks with rank 1 killed where it finishes its share of
+/// the split work named `work` (cluster::FaultPoint): true when the job ended with a failure of
+/// its own (no hang, no result written), false when it finished, which it does only if no such
+/// share ever reached rank 1.
+bool KilledAtItsShareOf(const char* work, int ranks, const std::vector<std::string>& args) {
   TempDir run, cap;
-  const ProcessResult r = Mpirun(2, {"tune", kProblem, "--threads", "1", "--quiet", "--no-report",
-                                     "--out", (run / "o").string()},
-                                 cap.path(), "QUADTUNE_FAULT_KILL_RANK=1");
-  ASSERT_TRUE(r.exited) << r.Describe();
-  EXPECT_NE(r.exit_code, 0) << r.Describe();
+  std::vector<std::string> with_out = args;
+  with_out.insert(with_out.end(), {"--out", (run / "o").string()});
+  const ProcessResult r = Mpirun(ranks, with_out, cap.path(),
+                                 std::string("QUADTUNE_FAULT_KILL_RANK=1 QUADTUNE_FAULT_AT=") + work);
+  EXPECT_TRUE(r.exited) << r.Describe();
   EXPECT_NE(r.exit_code, 124) << "the job hung: " << r.Describe();
+  if (r.exit_code <= 1) {
+    EXPECT_TRUE(fs::exists(run / "o" / "tune.json") || fs::exists(run / "o" / "stress.json")) << r.Describe();
+    return false;
+  }
   EXPECT_FALSE(fs::exists(run / "o" / "tune.json"));
-  // The same run without the planted fault finishes (the test above checks its bytes).
-  TempDir ok;
-  const ProcessResult fine = Mpirun(2, {"tune", kProblem, "--threads", "1", "--quiet", "--no-report",
-                                        "--out", (ok / "o").string()},
-                                    cap.path());
-  ASSERT_TRUE(fine.exited) << fine.Describe();
-  EXPECT_LE(fine.exit_code, 1) << fine.Describe();
-  EXPECT_TRUE(fs::exists(ok / "o" / "tune.json"));
+  EXPECT_FALSE(fs::exists(run / "o" / "stress.json"));
+  return true;
+}
+
+// What each kind of split reaches (the runs above check the bytes):
+// - the scenarios of one evaluation, robust tuning's members among them: smoke_class's tuning
+//   set is the problem's scenario and one member's, split at 2 ranks;
+// - the starts: smoke_class's tuning has 2 starts, split over 2 ranks; at 3 ranks (more ranks
+//   than starts) they run in series on every rank, so no start split reaches rank 1;
+// - tune's sensitivity runs around the optimum, after the search;
+// - a stress search's scenarios: each member of the smoke class has one scenario, so there is
+//   nothing to split (a share of one evaluation never reaches rank 1).
+TEST(MpiCli, EachKindOfIndependentWorkReachesTheOtherRanks) {
+  const std::vector<std::string> tune = {"tune", kProblem, "--threads", "1", "--quiet", "--no-report"};
+  EXPECT_TRUE(KilledAtItsShareOf("scenarios", 2, tune));
+  EXPECT_TRUE(KilledAtItsShareOf("starts", 2, tune));
+  EXPECT_FALSE(KilledAtItsShareOf("starts", 3, tune));
+  EXPECT_TRUE(KilledAtItsShareOf("sensitivity", 2, tune));
+  EXPECT_FALSE(KilledAtItsShareOf("scenarios", 2, {"stress", kProblem, "--threads", "1", "--quiet", "--no-report"}));
 }
 
 /// Starts `command` (a shell command line) as a child, waits until `journal` holds more than
