@@ -90,8 +90,7 @@ std::vector<ParameterSensitivity> GoalSensitivities(const cost::ObjectiveProblem
     return out;
   };
   const auto n = static_cast<long long>(points.size());
-  const std::vector<std::string> results =
-      cluster::Splittable() ? cluster::MapBlocks(n, "sensitivity", evaluate) : evaluate(0, n);
+  const std::vector<std::string> results = cluster::MapBlocks(n, "sensitivity", evaluate);
   auto normalized_at = [&](std::size_t k) {
     std::vector<double> v;
     ByteReader r(results[k]);

@@ -10,7 +10,7 @@ add_library(quadtune_certify STATIC options.cc theorem.cc bounds.cc lyapunov.cc 
   quadratic_certificate.cc goal.cc)
 add_library(quadtune::certify ALIAS quadtune_certify)
 target_link_libraries(quadtune_certify PUBLIC quadtune::cost
-  PRIVATE Ceres::ceres NLopt::nlopt OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)
+  PRIVATE quadtune::cluster Ceres::ceres NLopt::nlopt OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)
 target_compile_definitions(quadtune_certify PRIVATE QUADTUNE_CERTIFY_VERSION="${PROJECT_VERSION}")
 # Interval evidence: MPFR gives correctly rounded ends of sin, cos and atan (interval.cc);
 # no fused multiply-add in the outward-rounded arithmetic (each operation rounds once).

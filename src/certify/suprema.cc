@@ -12,6 +12,8 @@
 
 #include "certify/enclosure.h"
 #include "certify/flow.h"
+#include "cluster/cluster.h"
+#include "common/bytes.h"
 #include "common/errors.h"
 #include "common/random.h"
 #include "sim/trace.h"
@@ -191,18 +193,101 @@ double InitialVT(const control::DobDscGains& gains, const model::Airframe& airfr
   return LyapunovVT(o, scenario.d.Value(0.0), scenario.tau_d.Value(0.0));
 }
 
+namespace {
+
+// A run's record as bytes (common/bytes.h), every field, for runs split over the ranks of an
+// MPI job. The sizes pin the layout the field lists were written for: a new field fails the
+// build here until it is packed.
+static_assert(sizeof(ErrorCoordinates) == 192 && sizeof(Supremum) == 368 && sizeof(RunRecord) == 1696,
+              "ErrorCoordinates, Supremum or RunRecord changed: pack the new field below");
+
+void Put(ByteWriter* w, const Supremum& s) {
+  w->Put(s.value);
+  w->Put(s.evidence);
+  w->Put(s.samples);
+  w->Put(s.scenario);
+  w->Put(s.t);
+  w->Put(s.found_by);
+  for (const Eigen::Vector3d* v : {&s.at.e1, &s.at.e2, &s.at.e3, &s.at.w2, &s.at.d_tilde, &s.at.tau_tilde, &s.at.e_p}) w->Put(*v);
+  w->Put(s.at.w1);
+  w->Put(s.state);
+  w->Put(s.route_samples);
+  w->Put(s.route_directions);
+  w->Put(s.converged);
+}
+
+void Get(ByteReader* r, Supremum* s) {
+  r->Get(&s->value);
+  r->Get(&s->evidence);
+  r->Get(&s->samples);
+  r->Get(&s->scenario);
+  r->Get(&s->t);
+  r->Get(&s->found_by);
+  for (Eigen::Vector3d* v : {&s->at.e1, &s->at.e2, &s->at.e3, &s->at.w2, &s->at.d_tilde, &s->at.tau_tilde, &s->at.e_p}) r->Get(v);
+  r->Get(&s->at.w1);
+  r->Get(&s->state);
+  r->Get(&s->route_samples);
+  r->Get(&s->route_directions);
+  r->Get(&s->converged);
+}
+
+}  // namespace
+
+std::string PackRunRecord(const RunRecord& rr) {
+  ByteWriter w;
+  w.Put(rr.scenario);
+  w.Put(rr.status);
+  w.Put(rr.message);
+  w.Put(rr.V_T0);
+  w.Put(rr.max_V_T);
+  w.Put(rr.t_max_V_T);
+  w.Put(rr.steady_error_max);
+  w.Put(rr.rmse_steady);
+  w.Put(rr.samples);
+  w.Put(rr.noisy);
+  w.Put(rr.t);
+  w.Put(rr.V_T);
+  w.Put(rr.e_p);
+  for (const Supremum* s : {&rr.suprema.beta_1, &rr.suprema.beta_2, &rr.suprema.psi_max, &rr.suprema.y_max}) Put(&w, *s);
+  return w.bytes();
+}
+
+RunRecord UnpackRunRecord(const std::string& bytes) {
+  RunRecord rr;
+  ByteReader r(bytes);
+  r.Get(&rr.scenario);
+  r.Get(&rr.status);
+  r.Get(&rr.message);
+  r.Get(&rr.V_T0);
+  r.Get(&rr.max_V_T);
+  r.Get(&rr.t_max_V_T);
+  r.Get(&rr.steady_error_max);
+  r.Get(&rr.rmse_steady);
+  r.Get(&rr.samples);
+  r.Get(&rr.noisy);
+  r.Get(&rr.t);
+  r.Get(&rr.V_T);
+  r.Get(&rr.e_p);
+  for (Supremum* s : {&rr.suprema.beta_1, &rr.suprema.beta_2, &rr.suprema.psi_max, &rr.suprema.y_max}) Get(&r, s);
+  r.ExpectEnd();
+  return rr;
+}
+
 std::vector<RunRecord> RunScenarios(const control::DobDscGains& gains,
                                     const model::Airframe& airframe,
                                     const std::vector<scenario::Scenario>& scenarios,
                                     const sim::SimulationOptions& simulation,
                                     const cost::MetricsOptions& metrics, int threads) {
-  std::vector<RunRecord> runs(scenarios.size());
   const control::DobDscController controller(gains, airframe);
   const int n = static_cast<int>(scenarios.size());
+  // Runs are independent: in an MPI job where every rank verifies alike they are split over
+  // the ranks and their records gathered bit for bit (cluster::MapBlocks).
+  const std::vector<std::string> packed = cluster::MapBlocks(n, "runs", [&](long long b, long long e) {
+  std::vector<RunRecord> runs(static_cast<std::size_t>(e - b));
 #pragma omp parallel for num_threads(std::max(1, threads)) schedule(static, 1)
-  for (int i = 0; i < n; ++i) {
+  for (long long i = b; i < e; ++i) {
     const scenario::Scenario& s = scenarios[static_cast<std::size_t>(i)];
-    RunRecord& rr = runs[static_cast<std::size_t>(i)];
+    RunRecord& rr = runs[static_cast<std::size_t>(i - b)];
     rr.scenario = s.name;
     rr.noisy = s.noise.enabled();
     rr.V_T0 = InitialVT(gains, airframe, s);
@@ -220,6 +305,13 @@ std::vector<RunRecord> RunScenarios(const control::DobDscGains& gains,
     rr.rmse_steady = m.rmse_steady;
     SetEvidence(&rr.suprema, "trajectory", rr.samples);
   }
+  std::vector<std::string> out;
+  for (const RunRecord& rr : runs) out.push_back(PackRunRecord(rr));
+  return out;
+  });
+  std::vector<RunRecord> runs;
+  runs.reserve(packed.size());
+  for (const std::string& p : packed) runs.push_back(UnpackRunRecord(p));
   return runs;
 }
 
@@ -409,28 +501,45 @@ Suprema SetSampledSuprema(const control::DobDscGains& gains, const model::Airfra
   std::vector<std::array<double, kQuantities>> values(static_cast<std::size_t>(n));
   std::vector<char> valid(static_cast<std::size_t>(n), 0);
   const int nthreads = std::max(1, threads);
+  // The three loops below are maps over independent items (sample i draws from
+  // SplitSeed(seed, i)); in an MPI job where every rank verifies alike (cluster::Splittable)
+  // their items are split over the ranks and the values gathered bit for bit
+  // (cluster::MapValues), so the fixed-order reductions after them are the same on every rank.
+  // A sample's values: valid, the four quantities, the point (scenario, v).
+  constexpr int kSampleItem = 1 + kQuantities + 1 + kDims;
+  const std::vector<double> sampled = cluster::MapValues(n, kSampleItem, "samples", [&](long long b, long long e, double* out) {
 #pragma omp parallel for num_threads(nthreads) schedule(static)
+    for (long long i = b; i < e; ++i) {
+      const std::uint64_t base = SplitSeed(options.seed, static_cast<std::uint64_t>(i));
+      SetPoint p;
+      p.scenario = static_cast<int>(i % ns);
+      ErrorVector g;
+      for (int k = 0; k < kErrorDims; ++k) g[k] = StandardNormalAt(base, static_cast<std::uint64_t>(k));
+      const double u = UniformOpen(Mix64(base ^ 0xA5A5A5A5A5A5A5A5ull));
+      const double radius = r * std::pow(u, 1.0 / kErrorDims);
+      p.v.head<kErrorDims>() = g.normalized() * radius;
+      for (int k = 0; k < 3; ++k) {
+        const double uk = UniformOpen(Mix64(SplitSeed(base, 100 + static_cast<std::uint64_t>(k))));
+        p.v[kErrorDims + k] = R[k] * (2.0 * uk - 1.0);
+      }
+      p.v[kDims - 1] = bounds.t_ref * UniformOpen(Mix64(SplitSeed(base, 200)));
+      ErrorCoordinates c;
+      LoopState x;
+      double q[kQuantities] = {0.0, 0.0, 0.0, 0.0};
+      double* o = out + (i - b) * kSampleItem;
+      o[0] = eval.Evaluate(p, q, &c, &x) ? 1.0 : 0.0;
+      for (int k = 0; k < kQuantities; ++k) o[1 + k] = o[0] != 0.0 ? q[k] : 0.0;
+      o[1 + kQuantities] = p.scenario;
+      for (int k = 0; k < kDims; ++k) o[2 + kQuantities + k] = p.v[k];
+    }
+  });
   for (int i = 0; i < n; ++i) {
-    const std::uint64_t base = SplitSeed(options.seed, static_cast<std::uint64_t>(i));
+    const double* o = sampled.data() + static_cast<std::size_t>(i) * kSampleItem;
+    valid[static_cast<std::size_t>(i)] = o[0] != 0.0 ? 1 : 0;
+    for (int k = 0; k < kQuantities; ++k) values[static_cast<std::size_t>(i)][k] = o[1 + k];
     SetPoint& p = points[static_cast<std::size_t>(i)];
-    p.scenario = i % ns;
-    ErrorVector g;
-    for (int k = 0; k < kErrorDims; ++k) g[k] = StandardNormalAt(base, static_cast<std::uint64_t>(k));
-    const double u = UniformOpen(Mix64(base ^ 0xA5A5A5A5A5A5A5A5ull));
-    const double radius = r * std::pow(u, 1.0 / kErrorDims);
-    p.v.head<kErrorDims>() = g.normalized() * radius;
-    for (int k = 0; k < 3; ++k) {
-      const double uk = UniformOpen(Mix64(SplitSeed(base, 100 + static_cast<std::uint64_t>(k))));
-      p.v[kErrorDims + k] = R[k] * (2.0 * uk - 1.0);
-    }
-    p.v[kDims - 1] = bounds.t_ref * UniformOpen(Mix64(SplitSeed(base, 200)));
-    ErrorCoordinates c;
-    LoopState x;
-    double q[kQuantities];
-    if (eval.Evaluate(p, q, &c, &x)) {
-      valid[static_cast<std::size_t>(i)] = 1;
-      for (int k = 0; k < kQuantities; ++k) values[static_cast<std::size_t>(i)][k] = q[k];
-    }
+    p.scenario = static_cast<int>(o[1 + kQuantities]);
+    for (int k = 0; k < kDims; ++k) p.v[k] = o[2 + kQuantities + k];
   }
   // Region points: odd samples again, with exogenous values drawn from the region's ranges.
   std::vector<std::array<double, kExoDims>> region_exo;
@@ -441,24 +550,34 @@ Suprema SetSampledSuprema(const control::DobDscGains& gains, const model::Airfra
     region_exo.resize(static_cast<std::size_t>(nr));
     region_values.resize(static_cast<std::size_t>(nr));
     region_valid.assign(static_cast<std::size_t>(nr), 0);
+    // A region point's values: valid, the four quantities, its exogenous values.
+    constexpr int kRegionItem = 1 + kQuantities + kExoDims;
+    const std::vector<double> got = cluster::MapValues(nr, kRegionItem, "samples", [&](long long b, long long e, double* out) {
 #pragma omp parallel for num_threads(nthreads) schedule(static)
+      for (long long k = b; k < e; ++k) {
+        const long long i = 2 * k + 1;
+        const std::uint64_t base = SplitSeed(options.seed, static_cast<std::uint64_t>(i));
+        std::array<double, kExoDims> exo{};
+        for (int x = 0; x < kExoDims; ++x) {
+          const ValueRange& vr = region->exo[static_cast<std::size_t>(x)];
+          const double u = UniformOpen(Mix64(SplitSeed(base, 300 + static_cast<std::uint64_t>(x))));
+          exo[static_cast<std::size_t>(x)] = vr.lo + (vr.hi - vr.lo) * u;
+        }
+        const SetPoint& p = points[static_cast<std::size_t>(i)];
+        const ErrorCoordinates c = eval.Coordinates(p);
+        const ErrorVector packed = c.Packed();
+        double q[kQuantities] = {0.0, 0.0, 0.0, 0.0};
+        double* o = out + (k - b) * kRegionItem;
+        o[0] = RegionPointQuantities(gains, airframe, packed.data(), c.e_p, exo.data(), q) ? 1.0 : 0.0;
+        for (int m = 0; m < kQuantities; ++m) o[1 + m] = o[0] != 0.0 ? q[m] : 0.0;
+        for (int x = 0; x < kExoDims; ++x) o[1 + kQuantities + x] = exo[static_cast<std::size_t>(x)];
+      }
+    });
     for (int k = 0; k < nr; ++k) {
-      const int i = 2 * k + 1;
-      const std::uint64_t base = SplitSeed(options.seed, static_cast<std::uint64_t>(i));
-      auto& exo = region_exo[static_cast<std::size_t>(k)];
-      for (int e = 0; e < kExoDims; ++e) {
-        const ValueRange& vr = region->exo[static_cast<std::size_t>(e)];
-        const double u = UniformOpen(Mix64(SplitSeed(base, 300 + static_cast<std::uint64_t>(e))));
-        exo[static_cast<std::size_t>(e)] = vr.lo + (vr.hi - vr.lo) * u;
-      }
-      const SetPoint& p = points[static_cast<std::size_t>(i)];
-      const ErrorCoordinates c = eval.Coordinates(p);
-      const ErrorVector packed = c.Packed();
-      double q[kQuantities];
-      if (RegionPointQuantities(gains, airframe, packed.data(), c.e_p, exo.data(), q)) {
-        region_valid[static_cast<std::size_t>(k)] = 1;
-        for (int m = 0; m < kQuantities; ++m) region_values[static_cast<std::size_t>(k)][m] = q[m];
-      }
+      const double* o = got.data() + static_cast<std::size_t>(k) * kRegionItem;
+      region_valid[static_cast<std::size_t>(k)] = o[0] != 0.0 ? 1 : 0;
+      for (int m = 0; m < kQuantities; ++m) region_values[static_cast<std::size_t>(k)][m] = o[1 + m];
+      for (int x = 0; x < kExoDims; ++x) region_exo[static_cast<std::size_t>(k)][static_cast<std::size_t>(x)] = o[1 + kQuantities + x];
     }
   }
   // Local maximisation from the worst samples of each quantity (ties: lower index first).
@@ -492,8 +611,11 @@ Suprema SetSampledSuprema(const control::DobDscGains& gains, const model::Airfra
   }
   std::vector<LocalResult> local(tasks.size());
   const int nt = static_cast<int>(tasks.size());
+  // A local maximisation's result: its best value, evaluations, and best point (scenario, v).
+  constexpr int kLocalItem = 2 + 1 + kDims;
+  const std::vector<double> maxima = cluster::MapValues(nt, kLocalItem, "samples", [&](long long b, long long e, double* out) {
 #pragma omp parallel for num_threads(nthreads) schedule(static, 1)
-  for (int ti = 0; ti < nt; ++ti) {
+  for (long long ti = b; ti < e; ++ti) {
     const LocalTask& task = tasks[static_cast<std::size_t>(ti)];
     nlopt::opt opt(nlopt::LN_BOBYQA, kDims);
     std::vector<double> lb(kDims), ub(kDims), step(kDims), v(kDims);
@@ -528,7 +650,20 @@ Suprema SetSampledSuprema(const control::DobDscGains& gains, const model::Airfra
     } catch (const std::exception&) {
       // Roundoff or a forced stop: keep the best point seen (recorded by the objective).
     }
-    local[static_cast<std::size_t>(ti)] = {data.best, data.best_point, data.evaluations};
+    double* o = out + (ti - b) * kLocalItem;
+    o[0] = data.best;
+    o[1] = static_cast<double>(data.evaluations);  // exact: far below 2^53
+    o[2] = data.best_point.scenario;
+    for (int k = 0; k < kDims; ++k) o[3 + k] = data.best_point.v[k];
+  }
+  });
+  for (int ti = 0; ti < nt; ++ti) {
+    const double* o = maxima.data() + static_cast<std::size_t>(ti) * kLocalItem;
+    LocalResult& l = local[static_cast<std::size_t>(ti)];
+    l.value = o[0];
+    l.evaluations = static_cast<std::int64_t>(o[1]);
+    l.best.scenario = static_cast<int>(o[2]);
+    for (int k = 0; k < kDims; ++k) l.best.v[k] = o[3 + k];
   }
   // Fixed-order reductions: samples in index order, then local results in task order.
   Suprema s;

@@ -102,11 +102,17 @@ sim::SimulationResult VisitRunStates(
     const scenario::Scenario& scenario, const sim::SimulationOptions& simulation,
     const std::function<void(const sim::Sample&, const LoopState&)>& visit);
 
-/// Runs every scenario (in parallel over scenarios with `threads`; results in scenario order).
+/// Runs every scenario (in parallel over scenarios with `threads`; results in scenario order;
+/// split over the ranks of an MPI job where cluster::Splittable()).
 [[nodiscard]] std::vector<RunRecord> RunScenarios(
     const control::DobDscGains& gains, const model::Airframe& airframe,
     const std::vector<scenario::Scenario>& scenarios, const sim::SimulationOptions& simulation,
     const cost::MetricsOptions& metrics, int threads);
+
+/// A run's record as bytes and back, every field bit for bit (common/bytes.h): how a run made
+/// on another rank of an MPI job reaches the certificate.
+[[nodiscard]] std::string PackRunRecord(const RunRecord& r);
+[[nodiscard]] RunRecord UnpackRunRecord(const std::string& bytes);
 
 /// Combines the per-run suprema (fixed scenario order).
 [[nodiscard]] Suprema TrajectorySuprema(const std::vector<RunRecord>& runs);

@@ -312,7 +312,7 @@ int RunCli(int argc, const char* const* argv, std::ostream& out, std::ostream& e
     if (!writer) return kExitOk;
     ctx.err << "quadtune: this command runs on rank 0 alone; the other " << cluster::Size() - 1
             << " ranks of the MPI job have nothing to do (distributed: guarantee, tune, "
-               "stress; docs/cluster.md)\n";
+               "stress, verify of Theorem 1; docs/cluster.md)\n";
     cluster::GoSolo();  // rank 0 goes on as a job of one: no collective waits for the others
   }
   const bool job = cluster::Size() > 1;

@@ -3,12 +3,14 @@
 //                         [--out DIR] [--threads N]
 #include <algorithm>
 #include <cstdio>
+#include <optional>
 
 #include <CLI/CLI.hpp>
 
 #include "certify/quadratic.h"
 #include "certify/verify.h"
 #include "cli/commands.h"
+#include "cluster/cluster.h"
 #include "problem/problem.h"
 #include "report/output_dir.h"
 
@@ -94,11 +96,21 @@ int RunVerify(VerifyArgs a, Context& ctx) {
     }
     in.options.evidence = *e;
   }
-  report::OutputDir dir(a.out_dir, {.owns = {"certificate.json", "lyapunov.csv"},
-                                    .force = a.force,
-                                    .inputs = {a.problem_file, a.gains_file},
-                                    .command = "quadtune verify"});
-  const certify::Certificate cert = certify::Verify(in);
+  // In an MPI job every rank verifies (the refutation runs and the set-sampled suprema's
+  // samples and local maximisations split over the ranks, certify/suprema.cc) and rank 0 alone
+  // takes the directory and writes (docs/cluster.md).
+  std::optional<report::OutputDir> taken;
+  TakeRunDirectory(&taken, a.out_dir,
+                   {.owns = {"certificate.json", "lyapunov.csv"},
+                    .force = a.force,
+                    .inputs = {a.problem_file, a.gains_file},
+                    .command = "quadtune verify"});
+  const certify::Certificate cert = [&in] {
+    const cluster::ReplicatedScope replicated;
+    return certify::Verify(in);
+  }();
+  if (!cluster::IsWriter()) return cert.verdict == "certified" ? kExitOk : kExitNegative;
+  report::OutputDir& dir = *taken;
   dir.Stage("certificate.json", certify::CertificateJson(cert));
   dir.Stage("lyapunov.csv", LyapunovCsv(cert));
   dir.Stage("problem.yaml", problem::SaveProblemString(p));
@@ -160,7 +172,12 @@ void AddVerifyCommand(CLI::App& app, Context& ctx) {
   cmd->add_option("--threads", args->threads,
                   "OpenMP threads (the certificate is the same for any count)")
       ->capture_default_str();
-  cmd->callback([&ctx, args] { ctx.action = [&ctx, args] { return RunVerify(*args, ctx); }; });
+  cmd->callback([&ctx, args] {
+    // Theorem 1 is distributed over the ranks of an MPI job; the quadratic certificate runs on
+    // rank 0 alone.
+    ctx.distributed = args->theorem != "quadratic";
+    ctx.action = [&ctx, args] { return RunVerify(*args, ctx); };
+  });
 }
 
 }  // namespace quadtune::cli

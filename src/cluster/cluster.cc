@@ -229,9 +229,9 @@ LocalScope::~LocalScope() { --t_local; }
 bool Splittable() { return g_size > 1 && t_replicated > 0 && t_local == 0; }
 
 std::vector<std::string> MapBlocks(
-    long long n, const char* work, const std::function<std::vector<std::string>(long long begin, long long end)>& run_block) {
-  if (g_size == 1) {
-    LocalScope local;
+    long long n, const char* work,
+    const std::function<std::vector<std::string>(long long begin, long long end)>& run_block) {
+  if (!Splittable()) {
     std::vector<std::string> all = run_block(0, n);
     if (static_cast<long long>(all.size()) != n) {
       throw std::logic_error("cluster: a block of " + std::to_string(n) + " items gave " +
@@ -260,6 +260,25 @@ std::vector<std::string> MapBlocks(
              2);
   }
   return all;
+}
+
+std::vector<double> MapValues(long long n, int per_item, const char* work,
+                              const std::function<void(long long begin, long long end, double* out)>& run_block) {
+  if (!Splittable()) {
+    std::vector<double> all(static_cast<std::size_t>(n * per_item));
+    run_block(0, n, all.data());
+    return all;
+  }
+  const long long begin = BlockBegin(n, g_rank, g_size), end = BlockBegin(n, g_rank + 1, g_size);
+  std::vector<double> mine(static_cast<std::size_t>((end - begin) * per_item));
+  try {
+    LocalScope local;
+    run_block(begin, end, mine.data());
+  } catch (const std::exception& e) {
+    AbortJob(e.what(), 2);
+  }
+  FaultPoint(work);
+  return AllGatherBlocks(mine, n, per_item);
 }
 
 }  // namespace quadtune::cluster

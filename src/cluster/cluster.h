@@ -76,18 +76,27 @@ class LocalScope {
 
 /// Whether work here may be split over the ranks: a job of more than one rank, on the thread
 /// that opened a ReplicatedScope, outside any LocalScope. Code that splits must then be reached
-/// by every rank at the same point, which is what the scope promises.
+/// by every rank at the same point, which is what the scope promises; so a ReplicatedScope is
+/// never opened inside a parallel region (whose master thread would split alone).
 [[nodiscard]] bool Splittable();
 
-/// Splits items [0, n) over the ranks in blocks (BlockBegin), `work` naming them (FaultPoint): this rank calls
-/// `run_block(begin, end)` on its own block inside a LocalScope (it may use threads) and returns
-/// one byte string per item of the block, in order; every rank receives all n strings in index
-/// order. With one rank it is run_block(0, n). An exception from run_block, or a block of the
-/// wrong length, ends the whole job with its message (AbortJob, exit 2): the other ranks would
-/// wait for this rank's results forever. With one rank the exception propagates (a wrong length
-/// is std::logic_error).
+/// Splits items [0, n) over the ranks in blocks (BlockBegin), `work` naming them (FaultPoint),
+/// when Splittable(): this rank calls `run_block(begin, end)` on its own block inside a
+/// LocalScope (it may use threads) and returns one byte string per item of the block, in
+/// order; every rank receives all n strings in index order. Otherwise it is run_block(0, n).
+/// In a job, an exception from run_block or a block of the wrong length ends the whole job
+/// with its message (AbortJob, exit 2): the other ranks would wait for this rank's results
+/// forever. Alone, the exception propagates (a wrong length is std::logic_error).
 [[nodiscard]] std::vector<std::string> MapBlocks(
-    long long n, const char* work, const std::function<std::vector<std::string>(long long begin, long long end)>& run_block);
+    long long n, const char* work,
+    const std::function<std::vector<std::string>(long long begin, long long end)>& run_block);
+
+/// MapBlocks for items of `per_item` doubles each: run_block(begin, end, out) writes item i's
+/// values at out + (i - begin) * per_item; every rank receives all n * per_item values in
+/// index order, bit for bit.
+[[nodiscard]] std::vector<double> MapValues(
+    long long n, int per_item, const char* work,
+    const std::function<void(long long begin, long long end, double* out)>& run_block);
 
 /// Waits until every rank has arrived (MPI_Barrier; nothing with one rank). Used to time a
 /// gather apart from the wait for the slowest rank.

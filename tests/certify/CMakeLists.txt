@@ -11,3 +11,4 @@ quadtune_add_test(certify_interval_test SOURCES interval_test.cc
 quadtune_add_test(certify_quadratic_test SOURCES quadratic_test.cc
   LIBS quadtune::certify quadtune::problem nlohmann_json::nlohmann_json)
 quadtune_add_test(certify_goal_test SOURCES goal_test.cc LIBS quadtune::certify quadtune::problem)
+quadtune_add_test(certify_run_record_bytes_test SOURCES run_record_bytes_test.cc LIBS quadtune::certify quadtune::test_utils)

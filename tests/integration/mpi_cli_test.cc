@@ -221,9 +221,10 @@ TEST(MpiCli, ARankThatDiesEndsTheJobAndNothingIsWritten) {
 
 /// `quadtune ARGS --out DIR` at `ranks` ranks with rank 1 killed where it finishes its share of
 /// the split work named `work` (cluster::FaultPoint): true when the job ended with a failure of
-/// its own (no hang, no result written), false when it finished, which it does only if no such
-/// share ever reached rank 1.
-bool KilledAtItsShareOf(const char* work, int ranks, const std::vector<std::string>& args) {
+/// its own (no hang, `result` not written), false when it finished (writing `result`), which it
+/// does only if no such share ever reached rank 1.
+bool KilledAtItsShareOf(const char* work, int ranks, const std::vector<std::string>& args,
+                        const std::string& result) {
   TempDir run, cap;
   std::vector<std::string> with_out = args;
   with_out.insert(with_out.end(), {"--out", (run / "o").string()});
@@ -232,11 +233,10 @@ bool KilledAtItsShareOf(const char* work, int ranks, const std::vector<std::stri
   EXPECT_TRUE(r.exited) << r.Describe();
   EXPECT_NE(r.exit_code, 124) << "the job hung: " << r.Describe();
   if (r.exit_code <= 1) {
-    EXPECT_TRUE(fs::exists(run / "o" / "tune.json") || fs::exists(run / "o" / "stress.json")) << r.Describe();
+    EXPECT_TRUE(fs::exists(run / "o" / result)) << r.Describe();
     return false;
   }
-  EXPECT_FALSE(fs::exists(run / "o" / "tune.json"));
-  EXPECT_FALSE(fs::exists(run / "o" / "stress.json"));
+  EXPECT_FALSE(fs::exists(run / "o" / result)) << r.Describe();
   return true;
 }
 
@@ -250,11 +250,24 @@ bool KilledAtItsShareOf(const char* work, int ranks, const std::vector<std::stri
 //   nothing to split (a share of one evaluation never reaches rank 1).
 TEST(MpiCli, EachKindOfIndependentWorkReachesTheOtherRanks) {
   const std::vector<std::string> tune = {"tune", kProblem, "--threads", "1", "--quiet", "--no-report"};
-  EXPECT_TRUE(KilledAtItsShareOf("scenarios", 2, tune));
-  EXPECT_TRUE(KilledAtItsShareOf("starts", 2, tune));
-  EXPECT_FALSE(KilledAtItsShareOf("starts", 3, tune));
-  EXPECT_TRUE(KilledAtItsShareOf("sensitivity", 2, tune));
-  EXPECT_FALSE(KilledAtItsShareOf("scenarios", 2, {"stress", kProblem, "--threads", "1", "--quiet", "--no-report"}));
+  EXPECT_TRUE(KilledAtItsShareOf("scenarios", 2, tune, "tune.json"));
+  EXPECT_TRUE(KilledAtItsShareOf("starts", 2, tune, "tune.json"));
+  EXPECT_FALSE(KilledAtItsShareOf("starts", 3, tune, "tune.json"));
+  EXPECT_TRUE(KilledAtItsShareOf("sensitivity", 2, tune, "tune.json"));
+  EXPECT_FALSE(KilledAtItsShareOf("scenarios", 2, {"stress", kProblem, "--threads", "1", "--quiet", "--no-report"},
+                                  "stress.json"));
+}
+
+// verify (Theorem 1) under mpirun: the refutation runs (ha_park_2022 has two scenarios) and the
+// set-sampled suprema's samples and local maximisations (hover_450_certified: 2000 samples)
+// are split over the ranks, and the certificate is the plain run's, byte for byte.
+TEST(MpiCli, VerifySplitsItsRunsAndSamplesAndGivesThePlainRunsBytes) {
+  const std::vector<std::string> hover = {"verify", "problems/hover_450_certified.yaml", "--threads", "1", "--no-report"};
+  const std::vector<std::string> paper = {"verify", "problems/ha_park_2022.yaml", "--threads", "1", "--no-report"};
+  ExpectSameAcrossRanks(hover, "certificate.json", {"lyapunov.csv"});
+  ExpectSameAcrossRanks(paper, "certificate.json", {"lyapunov.csv"});
+  EXPECT_TRUE(KilledAtItsShareOf("samples", 2, hover, "certificate.json"));
+  EXPECT_TRUE(KilledAtItsShareOf("runs", 2, paper, "certificate.json"));
 }
 
 /// Starts `command` (a shell command line) as a child, waits until `journal` holds more than
