@@ -149,37 +149,52 @@ def main() -> int:
               f"members per rank at 512 ranks. Not in the model, and not measurable here: "
               f"starting 512 processes (srun's launch grows with the job), every rank reading the "
               f"problem from a shared file system, and nodes slower than this one.\n")
-    tune_path = os.path.join(out, "tune.tsv")
-    if os.path.exists(tune_path):
-        trows = []
-        with open(tune_path) as f:
-            th = f.readline().strip().split("\t")
-            for line in f:
-                trows.append(dict(zip(th, line.rstrip("\n").split("\t"))))
-        md.append("## Tuning under MPI\n")
-        md.append("Wall time from outside (medians), one thread per rank: the default search on "
-                  "problems/quad_450.yaml at --budget 200, whose CMA-ES generations are split over "
-                  "the ranks while its local minimax stage, the initial point and the analysis "
-                  "after the search run on every rank (or rank 0) in full; and robust tuning of "
-                  "tests/data/assure/smoke_class.yaml (3 rounds of tune and stress, about a second "
-                  "of work).\n")
-        md.append("| search | plain | 1 rank | 2 ranks | 4 ranks (oversubscribed) | speed-up at 2 ranks vs plain |")
-        md.append("|---|---|---|---|---|---|")
+    def read_tsv(path):
+        with open(path) as f:
+            head = f.readline().strip().split("\t")
+            return [dict(zip(head, line.rstrip("\n").split("\t"))) for line in f]
+
+    tune_path, verify_path = os.path.join(out, "tune.tsv"), os.path.join(out, "verify.tsv")
+    if os.path.exists(tune_path) and os.path.exists(verify_path):
+        trows = read_tsv(tune_path) + [dict(r, what="verify") for r in read_tsv(verify_path)]
+        md.append("## Tuning and verification under MPI\n")
+        md.append("Wall time from outside (medians), one thread per rank:\n"
+                  "- default search: problems/quad_450.yaml at --budget 200. Each CMA-ES generation "
+                  "is split over the ranks. The minimax stage that follows evaluates one point at a "
+                  "time on one scenario, so nothing in it can be split, and every rank runs it alike.\n"
+                  "- robust tuning: problems/quad_450_envelope.yaml at --budget 60 (3 rounds of tune "
+                  "and stress). Each evaluation runs the nominal scenarios and 4 members' (10 to 14 "
+                  "runs), and they are split over the ranks. The stress searches between rounds run "
+                  "members of 2 scenarios, which split 2 ways.\n"
+                  "- verify: problems/hover_450_practical.yaml, Theorem 1 on set-sampled evidence. "
+                  "The refutation runs, samples and local maximisations are split over the ranks.\n")
+        md.append("A run that exits non-zero (an infeasible tune, a verify that does not certify) "
+                  f"pays mpirun's teardown of about {statistics.median(teardown_s.values()):.1f} s "
+                  "under mpirun (see above). The last column takes it out, with the median teardown "
+                  "measured at that rank count.\n")
+        md.append("| work | plain | 1 rank | 2 ranks | 4 ranks (oversubscribed) | speed-up at 2 ranks | same, teardown removed |")
+        md.append("|---|---|---|---|---|---|---|")
         result["tuning"] = {}
-        for what, label in (("default", "default search, 200 evaluations"), ("robust", "robust tuning, smoke class")):
-            cells = {}
+        labels = (("default", "default search, 200 evaluations"),
+                  ("robust", "robust tuning, 4 members, 3 rounds"),
+                  ("verify", "verify, set-sampled"))
+        for what, label in labels:
+            cells, exits = {}, {}
             for ranks in ("plain", "1", "2", "4"):
-                v = [float(r["wall_s"]) for r in trows if r["what"] == what and r["ranks"] == ranks]
-                cells[ranks] = statistics.median(v) if v else float("nan")
-            result["tuning"][what] = cells
+                rs = [r for r in trows if r["what"] == what and r["ranks"] == ranks]
+                cells[ranks] = statistics.median(float(r["wall_s"]) for r in rs) if rs else float("nan")
+                exits[ranks] = sorted({r.get("exit", "") for r in rs})
+            nonzero2 = any(e not in ("0", "") for e in exits["2"])
+            corrected = cells["2"] - (teardown_s[2] if nonzero2 else 0.0)
+            result["tuning"][what] = {"wall_s": cells, "exit": exits,
+                                      "speedup_2": cells["plain"] / cells["2"],
+                                      "speedup_2_without_teardown": cells["plain"] / corrected}
             md.append(f"| {label} | {cells['plain']:.2f} s | {cells['1']:.2f} s | {cells['2']:.2f} s | "
-                      f"{cells['4']:.2f} s | {cells['plain'] / cells['2']:.2f} |")
+                      f"{cells['4']:.2f} s | {cells['plain'] / cells['2']:.2f} | "
+                      f"{cells['plain'] / corrected:.2f}{' (exit ' + ','.join(exits['2']) + ')' if nonzero2 else ''} |")
         md.append("")
-        md.append("The default search gains less than the guarantee: only the CMA-ES generations are "
-                  "split, and the minimax stage that follows is sequential (every rank runs it, "
-                  "with the same result). Robust tuning of the smoke class is too small to gain: "
-                  "its stress searches are sequential NLopt stages, and mpirun's launch is a good "
-                  "part of a second.\n")
+        md.append("Every run above gave the plain run's tune.json or certificate.json, timings "
+                  "aside. The script checks this at 2 and 4 ranks.\n")
         with open(os.path.join(report, "scaling.json"), "w") as f:
             json.dump(result, f, indent=2)
             f.write("\n")

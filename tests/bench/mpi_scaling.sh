@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The class guarantee under mpirun at 1, 2 and 4 ranks (issue 20; docs/cluster.md): wall time
 # from outside, rank 0's block, wait and gather times from quadtune's own report, the bytes of
-# the one message, and the plain (non-MPI-launched) run beside them; then
+# the one message, and the plain (non-MPI-launched) run beside them; tuning (the default
+# search, robust tuning) and verify the same way, from outside; then
 # tests/bench/mpi_scaling.py makes the table, the projection and the figure.
 #
 #   bash tests/bench/mpi_scaling.sh BIN PROBLEM OUTDIR [EPSILON] [REPETITIONS]
@@ -45,7 +46,7 @@ done
 tune_problem=${TUNE_PROBLEM:-problems/quad_450.yaml}
 robust_problem=${ROBUST_PROBLEM:-problems/quad_450_envelope.yaml}
 robust_budget=${ROBUST_BUDGET:-60}
-printf 'what\tranks\trep\twall_s\tevaluations\n' > "$out/tune.tsv"
+printf 'what\tranks\trep\twall_s\tevaluations\texit\n' > "$out/tune.tsv"
 for rep in $(seq 1 "$reps"); do
   for what in default robust; do
     for ranks in plain 1 2 4; do
@@ -55,13 +56,34 @@ for rep in $(seq 1 "$reps"); do
       if [ "$what" = default ]; then args=(tune "$tune_problem" --budget 200); else
         args=(tune "$robust_problem" --budget "$robust_budget"); fi
       t0=$(date +%s.%N)
-      "${cmd[@]}" "${args[@]}" --threads 1 --quiet --no-report --force --out "$dir" > /dev/null 2>&1 || true
+      "${cmd[@]}" "${args[@]}" --threads 1 --quiet --no-report --force --out "$dir" > /dev/null 2>&1 && rc=0 || rc=$?
       t1=$(date +%s.%N)
       ev=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['evaluations'])" "$dir/tune.json")
-      printf '%s\t%s\t%s\t%s\t%s\n' "$what" "$ranks" "$rep" \
-        "$(python3 -c "import sys; print(float(sys.argv[2]) - float(sys.argv[1]))" "$t0" "$t1")" "$ev" >> "$out/tune.tsv"
+      printf '%s\t%s\t%s\t%s\t%s\t%s\n' "$what" "$ranks" "$rep" \
+        "$(python3 -c "import sys; print(float(sys.argv[2]) - float(sys.argv[1]))" "$t0" "$t1")" "$ev" "$rc" >> "$out/tune.tsv"
     done
   done
+done
+
+# verify (Theorem 1, set-sampled evidence): the refutation runs, samples and local
+# maximisations split over the ranks; VERIFY_PROBLEM overrides the problem.
+verify_problem=${VERIFY_PROBLEM:-problems/hover_450_practical.yaml}
+printf 'ranks\trep\twall_s\texit\n' > "$out/verify.tsv"
+for rep in $(seq 1 "$reps"); do
+  for ranks in plain 1 2 4; do
+    dir="$out/verify_$ranks"
+    if [ "$ranks" = plain ]; then cmd=("$bin"); else
+      cmd=("$mpirun" --allow-run-as-root --oversubscribe -np "$ranks" "$bin"); fi
+    t0=$(date +%s.%N)
+    "${cmd[@]}" verify "$verify_problem" --evidence set-sampled --threads 1 --no-report --force --out "$dir" > /dev/null 2>&1 && rc=0 || rc=$?
+    t1=$(date +%s.%N)
+    printf '%s\t%s\t%s\t%s\n' "$ranks" "$rep" "$(python3 -c "import sys; print(float(sys.argv[2]) - float(sys.argv[1]))" "$t0" "$t1")" "$rc" >> "$out/verify.tsv"
+  done
+done
+for ranks in 2 4; do
+  cmp -s "$out/verify_plain/certificate.json" "$out/verify_$ranks/certificate.json" \
+    && echo "mpi_scaling.sh: verify at $ranks ranks gave the plain run's certificate.json" \
+    || { echo "mpi_scaling.sh: verify at $ranks ranks and the plain run differ" >&2; exit 1; }
 done
 
 # mpirun's own cost: launching a job of trivial processes, and its teardown when a process
