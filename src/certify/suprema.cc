@@ -552,7 +552,7 @@ Suprema SetSampledSuprema(const control::DobDscGains& gains, const model::Airfra
     region_valid.assign(static_cast<std::size_t>(nr), 0);
     // A region point's values: valid, the four quantities, its exogenous values.
     constexpr int kRegionItem = 1 + kQuantities + kExoDims;
-    const std::vector<double> got = cluster::MapValues(nr, kRegionItem, "samples", [&](long long b, long long e, double* out) {
+    const std::vector<double> got = cluster::MapValues(nr, kRegionItem, "region", [&](long long b, long long e, double* out) {
 #pragma omp parallel for num_threads(nthreads) schedule(static)
       for (long long k = b; k < e; ++k) {
         const long long i = 2 * k + 1;
@@ -613,7 +613,7 @@ Suprema SetSampledSuprema(const control::DobDscGains& gains, const model::Airfra
   const int nt = static_cast<int>(tasks.size());
   // A local maximisation's result: its best value, evaluations, and best point (scenario, v).
   constexpr int kLocalItem = 2 + 1 + kDims;
-  const std::vector<double> maxima = cluster::MapValues(nt, kLocalItem, "samples", [&](long long b, long long e, double* out) {
+  const std::vector<double> maxima = cluster::MapValues(nt, kLocalItem, "local", [&](long long b, long long e, double* out) {
 #pragma omp parallel for num_threads(nthreads) schedule(static, 1)
   for (long long ti = b; ti < e; ++ti) {
     const LocalTask& task = tasks[static_cast<std::size_t>(ti)];

@@ -126,6 +126,8 @@ int RunTune(TuneArgs a, Context& ctx) {
     }
   }
   EndConsoleProgress(quiet);
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   // The tuned gains, both gain sets evaluated once more for the goal comparison, and the
   // sensitivity runs around the optimum (app/tune_analysis.h). In an MPI job every rank takes
   // part (their scenarios and runs split over the ranks, results gathered bit for bit).
@@ -144,8 +146,6 @@ int RunTune(TuneArgs a, Context& ctx) {
   // alone and needs no other rank.
   if (!cluster::IsWriter()) return summary.interrupted ? 130 : kExitOk;
   report::OutputDir& dir = *taken;
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   // The tuned gains' certificates (DOB-DSC): Theorem 1 as `quadtune verify` would write it, in
   // the mode of a Theorem 1 goal, else the problem's certify: mode; with a quadratic goal also
   // the quadratic certificate as `quadtune verify --theorem quadratic` writes it (the full

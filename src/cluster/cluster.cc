@@ -278,7 +278,13 @@ std::vector<double> MapValues(long long n, int per_item, const char* work,
     AbortJob(e.what(), 2);
   }
   FaultPoint(work);
-  return AllGatherBlocks(mine, n, per_item);
+  std::vector<double> all = AllGatherBlocks(mine, n, per_item);
+  if (static_cast<long long>(all.size()) != n * per_item) {
+    AbortJob("cluster: " + std::to_string(all.size()) + " values gathered for " + std::to_string(n) +
+                 " items of " + std::to_string(per_item) + " (the ranks have drifted apart)",
+             2);
+  }
+  return all;
 }
 
 }  // namespace quadtune::cluster

@@ -128,7 +128,8 @@ void GoSolo();
 /// The test hook of docs/cluster.md: when the environment sets QUADTUNE_FAULT_KILL_RANK to this
 /// process's rank, the process kills itself (SIGKILL) here, as a crashed node would -- at any
 /// fault point, or, when QUADTUNE_FAULT_AT is set, only where `work` (what the split work is:
-/// "members", "points", "scenarios", "starts", "sensitivity") equals it. Called where a
+/// "members", "points", "scenarios", "starts", "sensitivity", "runs", "samples", "region",
+/// "local") equals it. Called where a
 /// distributed loop has done its work and is about to communicate.
 void FaultPoint(const char* work);
 

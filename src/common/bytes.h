@@ -68,6 +68,8 @@ class ByteReader {
   void Get(Eigen::Matrix<double, N, 1>* v) {
     for (int i = 0; i < N; ++i) Get(&(*v)[i]);
   }
+  /// Bytes not read yet.
+  [[nodiscard]] std::size_t left() const { return in_.size() - at_; }
   /// Throws unless every byte was read.
   void ExpectEnd() const {
     if (at_ != in_.size()) throw std::logic_error("bytes: " + std::to_string(in_.size() - at_) + " bytes left over");

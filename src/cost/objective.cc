@@ -93,7 +93,8 @@ namespace {
 
 // Every field of Metrics, in declaration order. Both directions go through this one list, so
 // a field cannot be written and not read; a field added to Metrics must be added here (the size
-// check below fails the build until it is, and tests/cost/objective_test.cc round-trips a run).
+// check below fails the build until it is -- a field small enough to fit in padding would not
+// change the size: look -- and tests/cost/outcome_bytes_test.cc round-trips a run).
 template <class Io, class M>
 void Fields(Io& io, M& m) {
   io(m.status), io(m.message), io(m.sim_seconds), io(m.samples), io(m.steady_samples);
@@ -128,7 +129,7 @@ struct Reader {
   void operator()(std::vector<Eigen::Vector3d>& v) const {
     std::uint64_t n = 0;
     r->Get(&n);
-    if (n > (1ull << 40)) throw std::logic_error("bytes: a length beyond the end");
+    if (n > r->left() / (3 * sizeof(double))) throw std::logic_error("bytes: a length beyond the end");
     v.resize(static_cast<std::size_t>(n));
     for (auto& e : v) r->Get(&e);
   }

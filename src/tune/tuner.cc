@@ -157,21 +157,10 @@ EvaluationRecord UnpackRecord(ByteReader* r) {
   return rec;
 }
 
-void PackRecords(const std::vector<EvaluationRecord>& v, ByteWriter* w) {
-  w->Put(static_cast<std::uint64_t>(v.size()));
-  for (const auto& r : v) PackRecord(r, w);
-}
-
-std::vector<EvaluationRecord> UnpackRecords(ByteReader* r) {
-  std::uint64_t n = 0;
-  r->Get(&n);
-  std::vector<EvaluationRecord> v;
-  for (std::uint64_t i = 0; i < n; ++i) v.push_back(UnpackRecord(r));
-  return v;
-}
-
-/// One start of an MPI job whose starts are split over the ranks, as bytes: its result, its
-/// history, and the records it made that rank 0 has yet to journal (a follower's).
+/// One start of an MPI job whose starts are split over the ranks, as bytes: its result and its
+/// history, each record with whether rank 0 has yet to journal it (a follower's records that
+/// were not replayed) and, if so, the residuals the journal keeps (the history drops them).
+/// `unjournaled` holds those records in history order.
 std::string PackStart(const StartResult& s, const std::vector<EvaluationRecord>& history,
                       const std::vector<EvaluationRecord>& unjournaled) {
   ByteWriter w;
@@ -188,8 +177,15 @@ std::string PackStart(const StartResult& s, const std::vector<EvaluationRecord>&
   w.Put(static_cast<char>(s.feasible ? 1 : 0));
   w.Put(s.evaluations);
   w.Put(s.replayed);
-  PackRecords(history, &w);
-  PackRecords(unjournaled, &w);
+  w.Put(static_cast<std::uint64_t>(history.size()));
+  std::size_t next = 0;
+  for (const EvaluationRecord& r : history) {
+    PackRecord(r, &w);
+    const bool journal = next < unjournaled.size() && unjournaled[next].index == r.index;
+    w.Put(static_cast<char>(journal ? 1 : 0));
+    if (journal) w.Put(unjournaled[next++].evaluation.residuals);
+  }
+  if (next != unjournaled.size()) throw std::logic_error("tune: a held record is not in its start's history");
   return w.bytes();
 }
 
@@ -215,8 +211,20 @@ void UnpackStart(const std::string& bytes, StartResult* s, std::vector<Evaluatio
   s->feasible = feasible != 0;
   r.Get(&s->evaluations);
   r.Get(&s->replayed);
-  *history = UnpackRecords(&r);
-  *unjournaled = UnpackRecords(&r);
+  std::uint64_t records = 0;
+  r.Get(&records);
+  history->clear();
+  unjournaled->clear();
+  for (std::uint64_t k = 0; k < records; ++k) {
+    history->push_back(UnpackRecord(&r));
+    char journal = 0;
+    r.Get(&journal);
+    if (journal != 0) {
+      EvaluationRecord rec = history->back();
+      r.Get(&rec.evaluation.residuals);
+      unjournaled->push_back(std::move(rec));
+    }
+  }
   r.ExpectEnd();
 }
 
@@ -290,8 +298,9 @@ class StartContext {
     std::vector<Evaluation> fresh(todo.size());
     // In an MPI job the points are split over the ranks (contiguous blocks) and the results
     // gathered bit for bit (cluster::MapBlocks): every rank then commits the same evaluations
-    // in the same order, as one process would. The starts run in series there (Tune), so this
-    // is the main thread; inside its block a rank's objectives split nothing further.
+    // in the same order, as one process would. This splits only where every rank runs this
+    // start alike (starts in series, on the main thread: cluster::Splittable); inside its
+    // block a rank's objectives split nothing further.
     const int n_todo = static_cast<int>(todo.size());
     // With several points in flight each objective runs its scenarios serially.
     auto run = [&](int begin, int end) {
@@ -338,7 +347,9 @@ class StartContext {
       } catch (const InputError& failed) {  // a failed journal write: kept, the start stops (as Replay)
         // In an MPI job only rank 0 writes: stopping it alone would leave the others waiting
         // for its next batch, so the job ends with the reason (what was recorded is kept).
-        if (cluster::Size() > 1) cluster::AbortJob(failed.what(), 2);
+        // (While the starts are split, this may be a worker thread: the error is kept, the start
+        // ends, and MapBlocks ends the job from the main thread.)
+        if (cluster::Size() > 1 && s_->agreed) cluster::AbortJob(failed.what(), 2);
         if (error_ == nullptr) error_ = std::current_exception();
         throw;
       }
@@ -854,7 +865,7 @@ TuneSummary Tune(const ObjectiveFn& objective, const SearchSpace& space, const E
   } else {
     shared.agreed = false;
     HeldRecords held(log, starts);
-    if (!cluster::IsWriter()) shared.log = &held;
+    if (!cluster::IsWriter() && log != nullptr) shared.log = &held;
     const std::vector<std::string> all = cluster::MapBlocks(starts, "starts", [&](long long b, long long e) {
       const int n = static_cast<int>(e - b);
       const bool parallel = n > 1 && threads > 1;

@@ -48,6 +48,23 @@ TEST(Cluster, MapBlocksWithOneRankRunsEveryItemAsOneBlock) {
   EXPECT_TRUE(MapBlocks(0, "items", [](long long, long long) { return std::vector<std::string>(); }).empty());
 }
 
+TEST(Cluster, MapValuesWithOneRankRunsEveryItemAsOneBlock) {
+  int calls = 0;
+  const std::vector<double> out = MapValues(4, 2, "items", [&](long long b, long long e, double* o) {
+    ++calls;
+    EXPECT_EQ(b, 0);
+    EXPECT_EQ(e, 4);
+    for (long long i = b; i < e; ++i) {
+      o[2 * (i - b)] = static_cast<double>(i);
+      o[2 * (i - b) + 1] = -static_cast<double>(i) / 4.0;
+    }
+  });
+  EXPECT_EQ(calls, 1);
+  EXPECT_EQ(out, (std::vector<double>{0.0, -0.0, 1.0, -0.25, 2.0, -0.5, 3.0, -0.75}));
+  EXPECT_THROW((void)MapValues(2, 1, "items", [](long long, long long, double*) { throw std::runtime_error("planted"); }),
+               std::runtime_error);
+}
+
 TEST(Cluster, MapBlocksWithOneRankPassesFailuresOn) {
   EXPECT_THROW((void)MapBlocks(3, "items", [](long long, long long) -> std::vector<std::string> {
                  throw std::runtime_error("planted");

@@ -144,6 +144,11 @@ TEST(MpiCli, RobustTuningAndStressGiveThePlainRunsBytes) {
                         {"gains.yaml", "metrics.json", "journal.jsonl", "journal_round1.jsonl"});
   ExpectSameAcrossRanks({"stress", kProblem, "--threads", "1", "--quiet", "--no-report"},
                         "stress.json", {"worst.yaml", "metrics.json", "journal.jsonl"});
+  // Two threads: the plain run gives each of its 2 starts a thread, 2 ranks give each start
+  // both (its scenarios on them), 3 ranks run the starts in series with each evaluation's
+  // scenarios split; the journal's order then follows the threads, its records do not.
+  ExpectSameAcrossRanks({"tune", kProblem, "--threads", "2", "--quiet", "--no-report"}, "tune.json",
+                        {"gains.yaml", "metrics.json"});
 }
 
 TEST(MpiCli, ACommandThatIsNotDistributedRunsOnRankZeroWithTheSameBytes) {
@@ -237,6 +242,8 @@ bool KilledAtItsShareOf(const char* work, int ranks, const std::vector<std::stri
     return false;
   }
   EXPECT_FALSE(fs::exists(run / "o" / result)) << r.Describe();
+  // The planted kill, not some other failure: mpirun names the signal.
+  EXPECT_NE((r.out + r.err).find("signal 9"), std::string::npos) << r.Describe();
   return true;
 }
 
@@ -267,6 +274,8 @@ TEST(MpiCli, VerifySplitsItsRunsAndSamplesAndGivesThePlainRunsBytes) {
   ExpectSameAcrossRanks(hover, "certificate.json", {"lyapunov.csv"});
   ExpectSameAcrossRanks(paper, "certificate.json", {"lyapunov.csv"});
   EXPECT_TRUE(KilledAtItsShareOf("samples", 2, hover, "certificate.json"));
+  EXPECT_TRUE(KilledAtItsShareOf("region", 2, hover, "certificate.json"));
+  EXPECT_TRUE(KilledAtItsShareOf("local", 2, hover, "certificate.json"));
   EXPECT_TRUE(KilledAtItsShareOf("runs", 2, paper, "certificate.json"));
 }
 
@@ -411,6 +420,64 @@ TEST(MpiCli, AnInterruptStopsEveryRankAtTheSameEvaluation) {
   const ProcessResult r = Mpirun(2, args, cap.path());
   ASSERT_EQ(r.exit_code, 0) << r.Describe();
   EXPECT_EQ(UntimedTune(a / "o" / "tune.json"), reference);
+}
+
+// Split starts (as many starts as ranks): rank 0 journals its own start as it goes and the
+// other rank's after the gather. A job killed midway keeps rank 0's records only, and a
+// resumed plain run replays those and computes the rest; a SIGINT to the ranks stops each at
+// its own point, rank 0 writes the interrupted run (exit 130), and a resume under mpirun ends
+// at the uninterrupted result too.
+TEST(MpiCli, ASplitStartsTuneResumesAfterAKillAndAnInterrupt) {
+  TempDir data, ref, a, b, cap;
+  // quad_450 with two starts (the starts then split over 2 ranks), 50 evaluations each.
+  std::string yaml = ReadText("problems/quad_450.yaml");
+  const std::string one = "\n  starts: 1\n";
+  const std::size_t at = yaml.find(one);
+  ASSERT_NE(at, std::string::npos);
+  yaml.replace(at, one.size(), "\n  starts: 2\n");
+  const fs::path problem = data / "two_starts.yaml";
+  { std::ofstream(problem) << yaml; }
+  const std::vector<std::string> base = {"tune", problem.string(), "--budget", "100",
+                                         "--quiet", "--no-report", "--threads", "1"};
+  std::vector<std::string> args = base;
+  args.insert(args.end(), {"--out", (ref / "o").string()});
+  ASSERT_EQ(RunQuadtune(args, cap.path()).exit_code, 0);
+  const json reference = UntimedTune(ref / "o" / "tune.json");
+  const int total = reference["evaluations"].get<int>();
+  std::string tail;
+  for (const auto& s : base) tail += " " + ShellQuote(s);
+  const std::string mpirun = ShellQuote(QUADTUNE_TEST_MPIEXEC) +
+                             " --allow-run-as-root --oversubscribe -np 2 " + ShellQuote(QuadtuneBinary());
+  auto resumed_computes = [&](const fs::path& file) {
+    const json j = json::parse(ReadText(file));
+    const int replayed = j["replayed_from_journal"].get<int>();
+    EXPECT_GT(replayed, 0) << file;
+    EXPECT_LT(replayed, total) << file << ": the first run was not interrupted";
+  };
+  // Killed while rank 0 is inside its start (its journal a quarter of the whole).
+  ASSERT_TRUE(InterruptOnceJournaled(mpirun + tail + " --out " + ShellQuote((a / "o").string()),
+                                     a / "o" / "journal.jsonl", total / 4, SIGKILL,
+                                     OnlyOthers((a / "o").string())))
+      << "the MPI run finished before it was killed";
+  args = base;
+  args.insert(args.end(), {"--resume", "--out", (a / "o").string()});
+  ASSERT_EQ(RunQuadtune(args, cap.path()).exit_code, 0);
+  EXPECT_EQ(UntimedTune(a / "o" / "tune.json"), reference);
+  resumed_computes(a / "o" / "tune.json");
+  // SIGINT to the ranks only (their command lines start with the binary; mpirun's does not).
+  const std::string out = (b / "o").string();
+  ASSERT_TRUE(InterruptOnceJournaled(mpirun + tail + " --out " + ShellQuote(out), b / "o" / "journal.jsonl",
+                                     total / 4, SIGINT, "^" + OnlyOthers(QuadtuneBinary()) + " tune .*" + out))
+      << "the MPI run finished before it was interrupted";
+  const json stopped = json::parse(ReadText(b / "o" / "tune.json"));
+  EXPECT_TRUE(stopped["interrupted"].get<bool>());
+  EXPECT_LT(stopped["evaluations"].get<int>(), total);
+  args = base;
+  args.insert(args.end(), {"--resume", "--out", out});
+  const ProcessResult r = Mpirun(2, args, cap.path());
+  ASSERT_EQ(r.exit_code, 0) << r.Describe();
+  EXPECT_EQ(UntimedTune(b / "o" / "tune.json"), reference);
+  resumed_computes(b / "o" / "tune.json");
 }
 
 }  // namespace
