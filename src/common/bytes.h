@@ -28,7 +28,7 @@ class ByteWriter {
   }
   void Put(const std::vector<double>& v) {
     Put(static_cast<std::uint64_t>(v.size()));
-    out_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(double));
+    if (!v.empty()) out_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(double));
   }
   template <int N>
   void Put(const Eigen::Matrix<double, N, 1>& v) {

@@ -172,8 +172,8 @@ def main() -> int:
                   f"pays mpirun's teardown of about {statistics.median(teardown_s.values()):.1f} s "
                   "under mpirun (see above). The last column takes it out, with the median teardown "
                   "measured at that rank count.\n")
-        md.append("| work | plain | 1 rank | 2 ranks | 4 ranks (oversubscribed) | speed-up at 2 ranks | same, teardown removed |")
-        md.append("|---|---|---|---|---|---|---|")
+        md.append("| work | plain | 1 rank | 2 ranks | 4 ranks (oversubscribed) | speed-up at 2 ranks | same, teardown removed | 2 ranks against 1 |")
+        md.append("|---|---|---|---|---|---|---|---|")
         result["tuning"] = {}
         labels = (("default", "default search, 200 evaluations"),
                   ("robust", "robust tuning, 4 members, 3 rounds"),
@@ -191,10 +191,33 @@ def main() -> int:
                                       "speedup_2_without_teardown": cells["plain"] / corrected}
             md.append(f"| {label} | {cells['plain']:.2f} s | {cells['1']:.2f} s | {cells['2']:.2f} s | "
                       f"{cells['4']:.2f} s | {cells['plain'] / cells['2']:.2f} | "
-                      f"{cells['plain'] / corrected:.2f}{' (exit ' + ','.join(exits['2']) + ')' if nonzero2 else ''} |")
+                      f"{cells['plain'] / corrected:.2f}{' (exit ' + ','.join(exits['2']) + ')' if nonzero2 else ''} | "
+                      f"{cells['1'] / cells['2']:.2f} |")
         md.append("")
         md.append("Every run above gave the plain run's tune.json or certificate.json, timings "
                   "aside. The script checks this at 2 and 4 ranks.\n")
+        md.append("A job of 1 rank can beat the plain process: mpirun binds each rank to a core, "
+                  "and the plain process is not bound. The last column compares like with like.\n")
+        sim_path = os.path.join(out, "simulate_robust", "metrics.json")
+        if os.path.exists(sim_path):
+            with open(sim_path) as f:
+                sim = json.load(f)
+            runs = sim["scenarios"] if isinstance(sim, dict) and "scenarios" in sim else [sim]
+            costs = [(r["scenario"], int(r["rhs_evaluations"])) for r in runs]
+            lo, hi = min(c for _, c in costs), max(c for _, c in costs)
+            result["robust_scenario_rhs_evaluations"] = dict(costs)
+            md.append("Verify's one scenario is a single run, which cannot be split, and neither "
+                      "can its loading and writing; the rest of its shortfall is mpirun's teardown "
+                      "(the column without it). Robust tuning stays below 2x at 2 ranks because the "
+                      "work is split by count, and the runs differ in cost. One run of each of the robust "
+                      "problem's scenarios takes "
+                      + ", ".join(f"{c} ({n})" for n, c in costs)
+                      + f" right-hand-side evaluations: the noisy one costs {hi / lo:.1f}x the "
+                      "clean one. Split 2 ways, a stress member's 2 scenarios give at most "
+                      f"{(hi + lo) / hi:.2f}x. On top of that, rank 0 alone verifies the tuned gains "
+                      "after the search. A split weighted by each run's cost (its right-hand-side "
+                      "evaluations at the previous evaluation, the same on every rank) would "
+                      "recover part of this. It is not built.\n")
         with open(os.path.join(report, "scaling.json"), "w") as f:
             json.dump(result, f, indent=2)
             f.write("\n")

@@ -113,4 +113,7 @@ for what in default robust; do
       || { echo "mpi_scaling.sh: $what tuning at $ranks ranks and the plain run differ" >&2; exit 1; }
   done
 done
+# What one run of each of the robust problem's scenarios costs (right-hand-side evaluations,
+# deterministic): the split is by count, so unequal costs bound the speed-up.
+"$bin" simulate "$robust_problem" --no-report --force --out "$out/simulate_robust" > /dev/null 2>&1 || true
 nproc > "$out/cores.txt"
