@@ -7,6 +7,7 @@
 #include <sstream>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -76,6 +77,7 @@ namespace {
 /// forwarded by the launcher to one terminal, and pieces written apart can interleave with
 /// another rank's message.
 struct OneWrite {
+  explicit OneWrite(std::string t) : text(std::move(t)) {}
   std::string text;
 };
 std::ostream& operator<<(std::ostream& os, const OneWrite& m) {
