@@ -15,6 +15,7 @@
 #include "certify/verify.h"
 #include "app/robust_tune.h"
 #include "app/json_util.h"
+#include "app/member.h"
 #include "app/run_support.h"
 #include "app/diagnose.h"
 #include "app/tune_analysis.h"
@@ -88,6 +89,9 @@ int RunTune(TuneArgs a, Context& ctx) {
                                    "certificate.json", "lyapunov.csv", "certificate_quadratic.json"};
   for (int r = 1; p.tuning.robust && r < p.tuning.robust->rounds; ++r) {
     owns.push_back("journal_round" + std::to_string(r) + ".jsonl");  // app/robust_tune.cc
+  }
+  for (std::size_t i = 0; i < p.scenarios.size(); ++i) {  // the tuned gains' traces
+    owns.push_back(i == 0 ? "trace.csv" : "trace_" + p.scenarios[i].name + ".csv");
   }
   // In an MPI job every rank runs the search (each batch of points split over the ranks,
   // tune/tuner.cc) and rank 0 alone takes the directory and writes (docs/cluster.md).
@@ -341,6 +345,7 @@ int RunTune(TuneArgs a, Context& ctx) {
   problem::Problem tuned_problem = p;
   tuned_problem.controller = best;
   dir.Stage("problem.yaml", problem::SaveProblemString(tuned_problem));
+  for (const app::TracedRun& t : app::RunWithTraces(tuned_problem)) dir.Stage(t.trace_file, t.trace_csv);
   dir.Commit();
 
   ctx.out << "quadtune tune " << p.name << ": " << summary.evaluations << " evaluations ("
@@ -406,8 +411,9 @@ void AddTuneCommand(CLI::App& app, Context& ctx) {
       "Tune the gains of PROBLEM's controller: the stages of its tuning: section (NLopt global\n"
       "and local algorithms, then Ceres) from seeded starts, minimising the soft goals subject\n"
       "to the hard goals and the structural conditions of Theorem 1. Writes DIR/tune.json,\n"
-      "DIR/gains.yaml (for simulate/verify --gains), DIR/metrics.json, DIR/problem.yaml and the\n"
-      "append-only DIR/journal.jsonl. Ctrl-C stops and writes the best so far (exit code 130).\n"
+      "DIR/gains.yaml (for simulate/verify --gains), DIR/metrics.json, DIR/problem.yaml, the tuned\n"
+      "gains' DIR/trace.csv (trace_<name>.csv for the other scenarios) and the append-only\n"
+      "DIR/journal.jsonl. Ctrl-C stops and writes the best so far (exit code 130).\n"
       "Exit code 0: feasible gains found; 1: no point met every hard goal; 2: bad input.");
   cmd->add_option("PROBLEM", args->problem_file, "Problem file with a tuning: section")
       ->required()

@@ -1,4 +1,4 @@
-add_library(quadtune_report STATIC output_dir.cc metrics_json.cc plots.cc render.cc run_data.cc
+add_library(quadtune_report STATIC output_dir.cc metrics_json.cc plots.cc render.cc run_data.cc step_response.cc
   report.cc)
 add_library(quadtune::report ALIAS quadtune_report)
 target_link_libraries(quadtune_report PUBLIC quadtune::cost PRIVATE quadtune::problem

@@ -183,6 +183,49 @@ void Decimate(std::vector<double>* x, std::vector<double>* y, std::size_t max_po
   y->swap(ys);
 }
 
+Series Envelope(const std::vector<double>& x, const std::vector<double>& y, std::size_t columns,
+                std::string title, int style) {
+  Series band;
+  band.title = std::move(title);
+  band.kind = SeriesKind::kBand;
+  band.style = style;
+  double x0 = INFINITY, x1 = -INFINITY;
+  for (std::size_t i = 0; i < x.size() && i < y.size(); ++i) {
+    if (!std::isfinite(x[i]) || !std::isfinite(y[i])) continue;
+    x0 = std::min(x0, x[i]);
+    x1 = std::max(x1, x[i]);
+  }
+  if (!(x0 <= x1) || columns == 0) return band;
+  std::vector<double> lo(columns, INFINITY), hi(columns, -INFINITY);
+  const double width = x1 > x0 ? (x1 - x0) / static_cast<double>(columns) : 1.0;
+  for (std::size_t i = 0; i < x.size() && i < y.size(); ++i) {
+    if (!std::isfinite(x[i]) || !std::isfinite(y[i])) continue;
+    const auto c = std::min<std::size_t>(columns - 1, static_cast<std::size_t>((x[i] - x0) / width));
+    lo[c] = std::min(lo[c], y[i]);
+    hi[c] = std::max(hi[c], y[i]);
+  }
+  for (std::size_t c = 0; c < columns; ++c) {
+    if (lo[c] > hi[c]) continue;
+    band.x.push_back(x0 + (static_cast<double>(c) + 0.5) * width);
+    band.y.push_back(lo[c]);
+    band.y2.push_back(hi[c]);
+  }
+  return band;
+}
+
+bool TooFastToDraw(const std::vector<double>& y, std::size_t columns) {
+  std::size_t turns = 0;
+  int last = 0;  // sign of the last non-zero step
+  for (std::size_t i = 1; i < y.size(); ++i) {
+    const double d = y[i] - y[i - 1];
+    if (!std::isfinite(d) || d == 0.0) continue;
+    const int sign = d > 0.0 ? 1 : -1;
+    if (last != 0 && sign != last) ++turns;
+    last = sign;
+  }
+  return 4 * turns > columns;
+}
+
 std::string GnuplotScript(const FigureSpec& f, const std::string& output) {
   std::ostringstream s;
   s << "# quadtune report figure " << f.id << "\n"
@@ -198,27 +241,56 @@ std::string GnuplotScript(const FigureSpec& f, const std::string& output) {
     for (const Series& sr : p.series) {
       s << "$d" << block++ << " << EOD\n";
       for (std::size_t i = 0; i < sr.x.size() && i < sr.y.size(); ++i) {
-        s << Number(sr.x[i]) << " " << Number(sr.y[i]) << "\n";
+        s << Number(sr.x[i]) << " " << Number(sr.y[i]);
+        if (sr.kind == SeriesKind::kBand) s << " " << Number(i < sr.y2.size() ? sr.y2[i] : sr.y[i]);
+        s << "\n";
       }
       s << "EOD\n";
     }
   }
   s << "set grid lc rgb \"#d0d0d0\" lw 0.6\n"
     << "set border lw 0.8\n"
-    << "set key top right opaque box lc rgb \"#a0a0a0\" samplen 3 spacing 1.1 font \",10\"\n"
+    << "set key opaque box lc rgb \"#a0a0a0\" samplen 3 spacing 1.1 font \",10\"\n"
     << "set tics font \",10\"\n"
     << "set format y \"%g\"\n"
     << "set format x \"%g\"\n";
-  if (f.rows * f.cols > 1) {
-    // Margins in pixels of the viewBox, so that tick labels, axis labels and panel titles
-    // never overlap whatever the grid.
+  const bool grid = f.rows * f.cols > 1;
+  // Legends never cover the data. One panel: the key stands right of the plot. A grid: its
+  // panels show the same signals, so one key, drawn by the first panel, stands in a row of its
+  // own above the grid; a later panel lists only the series the first has not (in its own key,
+  // outside right, for which the grid keeps room).
+  std::set<std::string> keyed;
+  bool later_keys = false;
+  for (std::size_t i = 0; i < f.panels.size(); ++i) {
+    for (const Series& sr : f.panels[i].series) {
+      if (sr.title.empty()) continue;
+      if (i == 0) keyed.insert(sr.title);
+      else if (!keyed.count(sr.title)) later_keys = true;
+    }
+  }
+  if (grid) {
+    // Margins in pixels of the viewBox, so that tick labels, axis labels, panel titles and the
+    // key row never overlap whatever the grid.
     const double w = f.width, h = f.height;
+    const double right = later_keys ? 150.0 : 20.0;
     s << "set multiplot layout " << f.rows << "," << f.cols << " margins " << Number(75.0 / w)
-      << "," << Number(1.0 - 20.0 / w) << "," << Number(48.0 / h) << "," << Number(1.0 - 36.0 / h)
-      << " spacing " << Number(95.0 / w) << "," << Number(88.0 / h) << "\n";
+      << "," << Number(1.0 - right / w) << "," << Number(48.0 / h) << "," << Number(1.0 - 64.0 / h)
+      << " spacing " << Number((95.0 + (later_keys ? right : 0.0)) / w) << "," << Number(88.0 / h) << "\n";
   }
   block = 0;
-  for (const Panel& p : f.panels) {
+  for (std::size_t pi = 0; pi < f.panels.size(); ++pi) {
+    const Panel& p = f.panels[pi];
+    if (!grid) {
+      s << "set key outside right top vertical Left reverse\n";
+    } else if (pi == 0) {
+      s << "set key at screen 0.5, screen " << Number(1.0 - 4.0 / f.height)
+        << " center top horizontal maxrows 1\n";
+    } else {
+      const bool own = std::any_of(p.series.begin(), p.series.end(), [&](const Series& sr) {
+        return !sr.title.empty() && !keyed.count(sr.title);
+      });
+      s << (own ? "set key outside right top vertical Left reverse\n" : "unset key\n");
+    }
     s << "set title " << Quote(p.title) << " font \",12\"\n"
       << "set xlabel " << Quote(p.xlabel) << " offset 0,0.4\n"
       << "set ylabel " << Quote(p.ylabel) << " offset 1,0\n";
@@ -227,7 +299,15 @@ std::string GnuplotScript(const FigureSpec& f, const std::string& output) {
     s << (p.log_x ? "set logscale x\n" : "unset logscale x\n");
     s << "set xrange [" << (p.xmin ? Number(*p.xmin) : "*") << ":"
       << (p.xmax ? Number(*p.xmax) : "*") << "]\n";
-    s << "set yrange [*:*]\n";
+    s << "set yrange [" << (p.ymin ? Number(*p.ymin) : "*") << ":"
+      << (p.ymax ? Number(*p.ymax) : "*") << "]\n";
+    if (p.xtics.empty()) {
+      s << "set xtics autofreq\n";
+    } else {
+      s << "set xtics (";
+      for (std::size_t i = 0; i < p.xtics.size(); ++i) s << (i ? ", " : "") << Quote(p.xtics[i]) << " " << i;
+      s << ") rotate by -30 noenhanced\n";
+    }
     if (p.series.empty()) {
       s << "set label 1 \"no data\" at graph 0.5, graph 0.5 center\n"
         << "plot [0:1] [0:1] NaN notitle\n"
@@ -241,7 +321,7 @@ std::string GnuplotScript(const FigureSpec& f, const std::string& output) {
       const std::size_t n = std::max<std::size_t>(sr.x.size(), 1);
       const std::size_t interval = std::max<std::size_t>(1, n / 8);
       if (k > 0) s << ", \\\n     ";
-      s << "$d" << block++ << " using 1:2 ";
+      s << "$d" << block++ << (sr.kind == SeriesKind::kBand ? " using 1:2:3 " : " using 1:2 ");
       switch (sr.kind) {
         case SeriesKind::kLine:
           s << "with linespoints lw 1.6 dt " << kDashes[st] << " pt " << kMarkers[st]
@@ -259,8 +339,19 @@ std::string GnuplotScript(const FigureSpec& f, const std::string& output) {
         case SeriesKind::kSteps:
           s << "with steps lw 1.4 dt 1 lc rgb \"#000000\"";
           break;
+        case SeriesKind::kBand:
+          s << "with filledcurves fs transparent solid 0.45 noborder lc rgb \"" << kColours[st] << "\"";
+          break;
+        case SeriesKind::kThinLine:
+          s << "with lines lw 0.8 lc rgb \"" << kColours[st] << "\"";
+          break;
       }
-      s << " title " << Quote(sr.title) << " noenhanced";
+      // A title is listed once per figure (grid panels share the first panel's key).
+      if (!sr.title.empty() && (!grid || pi == 0 || !keyed.count(sr.title))) {
+        s << " title " << Quote(sr.title) << " noenhanced";
+      } else {
+        s << " notitle";
+      }
     }
     s << "\n";
   }

@@ -21,13 +21,16 @@ enum class SeriesKind {
   kLimit,      ///< Black dash-dot line: a limit (e.g. w_max^2).
   kPoints,     ///< Markers only (scatter).
   kSteps,      ///< Black step line without markers (running best).
+  kBand,       ///< Filled band between y (lower) and y2 (upper): the envelope of a fast signal.
+  kThinLine,   ///< Thin line without markers, lightly drawn: one of many (parallel coordinates).
 };
 
 struct Series {
-  std::string title;  ///< Legend entry (literal text, no gnuplot markup).
+  std::string title;  ///< Legend entry (literal text, no gnuplot markup); empty: no entry.
   std::vector<double> x, y;
   SeriesKind kind = SeriesKind::kLine;
   int style = 0;      ///< Index into the palette / dash / marker tables (kLine, kPoints, kSteps).
+  std::vector<double> y2;  ///< kBand only: the upper edge (y is the lower), one per x.
 };
 
 struct Panel {
@@ -39,6 +42,8 @@ struct Panel {
   bool log_y = false;
   bool log_x = false;
   std::optional<double> xmin, xmax;
+  std::optional<double> ymin, ymax;  ///< A fixed y range (e.g. so that a spike does not set it).
+  std::vector<std::string> xtics;    ///< Named x tics at 0, 1, ... (parallel coordinates, goals).
 };
 
 struct FigureSpec {
@@ -61,6 +66,17 @@ struct FigureSpec {
 /// the XML prolog, and with every id prefixed by the figure id so that several SVGs can share
 /// one HTML page. Throws InputError when gnuplot fails (its messages are included).
 [[nodiscard]] std::string RenderFigureSvg(const FigureSpec& figure, const std::string& gnuplot_path);
+
+/// The envelope of (x, y) over `columns` equal slices of its x range: each slice's minimum and
+/// maximum, at the slice's centre, as a kBand series. Non-finite points are dropped; slices
+/// without a point are left out.
+[[nodiscard]] Series Envelope(const std::vector<double>& x, const std::vector<double>& y,
+                              std::size_t columns, std::string title, int style);
+
+/// Whether a line through (x, y) drawn `columns` pixels wide would be a solid blob: it turns
+/// (changes direction) more often than once per four columns, so its oscillations cannot be
+/// seen one by one and only their envelope is readable.
+[[nodiscard]] bool TooFastToDraw(const std::vector<double>& y, std::size_t columns);
 
 /// Keeps at most about `max_points` points of (x, y), preserving the envelope: each bucket of
 /// consecutive samples keeps its first, minimum and maximum points (in time order). Non-finite

@@ -2004,6 +2004,17 @@ struct Builder {
     return FromColumns(t, xc, {yc}, [](const std::vector<double>& v) { return v[0]; }, std::move(title), kind, style);
   }
 
+  /// The `lo` and `hi` quantiles of the finite values of `v`; nullopt if none.
+  static std::optional<std::pair<double, double>> RobustRange(std::vector<double> v, double lo, double hi) {
+    v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
+    if (v.empty()) return std::nullopt;
+    std::sort(v.begin(), v.end());
+    const auto at = [&v](double q) {
+      return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5))];
+    };
+    return std::make_pair(at(lo), at(hi));
+  }
+
   static Series HLine(double t0, double t1, double y, std::string title) {
     Series s;
     s.title = std::move(title);
@@ -2217,23 +2228,47 @@ struct Builder {
       f.caption = "Commanded thrust F and torques τ " + ref("inputs") + "; the thrust limits of four rotors are dash-dotted. " + coarse + cap;
       AddFigure(s, f);
     }
-    {  // Rotor speeds against their limits.
+    {  // Rotor usage against the limits: w_i^2 / w_max^2, so that 1 is the limit on every panel.
       const std::vector<model::Rotor> rotors = p ? p->airframe.Rotors() : std::vector<model::Rotor>(4, model::Rotor{});
       const int n_rotors = static_cast<int>(rotors.size());
-      FigureSpec f = spec("rotor_speeds", "Squared rotor speeds", (n_rotors + 1) / 2, 2, 1000, 320 * ((n_rotors + 1) / 2));
+      FigureSpec f = spec("rotor_speeds", "Rotor usage", (n_rotors + 1) / 2, 2, 1000, 300 * ((n_rotors + 1) / 2) + 40);
+      std::vector<std::string> clipped;
       for (int r = 1; r <= n_rotors; ++r) {
+        const model::Rotor& ro = rotors[static_cast<std::size_t>(r - 1)];
+        const double w2max = ro.w_max > 0.0 ? ro.w_max * ro.w_max : 1.0;
         const std::string c = "w" + std::to_string(r) + "_sq";
-        Panel pr = AxisPanel(g, "rotor " + std::to_string(r), "w_" + std::to_string(r) + "^2 [rad^2/s^2]", c);
-        if (p) {
-          const model::Rotor& ro = rotors[static_cast<std::size_t>(r - 1)];
-          pr.series.push_back(HLine(tmin, tmax, ro.w_max * ro.w_max, "w_max^2"));
-          pr.series.push_back(HLine(tmin, tmax, ro.w_min * ro.w_min, ro.w_min > 0.0 ? "w_min^2" : "0"));
+        Panel pr{"rotor " + std::to_string(r), "t [s]", "w_" + std::to_string(r) + "^2 / w_{max}^2", {}, false, false, false, {}, {}};
+        std::vector<double> all;
+        for (std::size_t i = 0; i < n; ++i) {
+          pr.series.push_back(FromColumns(*g.traces[i], "t_s", {c}, [w2max](const std::vector<double>& v) { return v[0] / w2max; },
+                                          g.traces[i]->label, SeriesKind::kLine, g.styles[i]));
+          all.insert(all.end(), pr.series.back().y.begin(), pr.series.back().y.end());
+        }
+        pr.series.push_back(HLine(tmin, tmax, 1.0, "limit w_max^2"));
+        if (ro.w_min > 0.0) pr.series.push_back(HLine(tmin, tmax, ro.w_min * ro.w_min / w2max, "w_min^2"));
+        pr.series.push_back(HLine(tmin, tmax, 0.0, "0"));
+        // The y range holds 0, the limit and 99% of the samples: a spike (at t = 0 the
+        // controller meets the full initial error) is clipped, and said, instead of setting
+        // the scale so that the rest and the limit line cannot be seen.
+        if (const auto range = RobustRange(all, 0.005, 0.995)) {
+          const double lo = std::min(-0.05, range->first), hi = std::max(1.1, range->second);
+          const double pad = 0.05 * (hi - lo);
+          pr.ymin = lo - pad;
+          pr.ymax = hi + pad;
+          const auto [mn, mx] = std::minmax_element(all.begin(), all.end());
+          if (*mx > *pr.ymax || *mn < *pr.ymin) {
+            clipped.push_back("rotor " + std::to_string(r) + " (from " + Fmt(*mn) + " to " + Fmt(*mx) + ")");
+          }
         }
         f.panels.push_back(pr);
       }
-      f.caption = "Squared rotor speeds w_i^2 that the inverse mixer (3) needs for the commanded (F, τ), against 0 and w_max^2" +
-                  (p ? " = " + Fmt(p->airframe.w_max * p->airframe.w_max) + " rad^2/s^2 (w_max = " + Fmt(p->airframe.w_max) + " rad/s)" : std::string()) +
-                  "; outside that band the command is not flyable. " + cap;
+      f.caption = "Rotor usage w_i^2 / w_max^2: the squared speeds that the inverse mixer (3) needs for the commanded (F, τ), as a "
+                  "share of the limit (1, dash-dotted" +
+                  (p ? "; w_max = " + Fmt(p->airframe.w_max) + " rad/s" : std::string()) +
+                  "). Outside [w_min^2 / w_max^2, 1] the command is not flyable. " +
+                  (clipped.empty() ? std::string()
+                                   : "The y range holds 99% of the samples; outside it, clipped: " + Join(clipped, ", ") + ". ") +
+                  cap;
       AddFigure(s, f);
     }
     {  // Velocities.
@@ -2366,7 +2401,22 @@ struct Builder {
     return fig;
   }
 
-  void AddFigure(Section& s, const FigureSpec& f) {
+  /// Lines that would be solid blobs at the figure's size (a fast signal: TooFastToDraw) are
+  /// drawn as their envelope, the band between the minimum and maximum over slices of a few
+  /// samples each, with "(min-max band)" in the legend.
+  static void BandFastLines(FigureSpec* f) {
+    const std::size_t px = static_cast<std::size_t>(std::max(100, f->width / std::max(1, f->cols) - 100));
+    for (Panel& pn : f->panels) {
+      for (Series& sr : pn.series) {
+        if (sr.kind != SeriesKind::kLine || !TooFastToDraw(sr.y, px)) continue;
+        const std::size_t slices = std::max<std::size_t>(1, std::min(px / 2, sr.x.size() / 5));
+        sr = Envelope(sr.x, sr.y, slices, sr.title.empty() ? std::string() : sr.title + " (min-max band)", sr.style);
+      }
+    }
+  }
+
+  void AddFigure(Section& s, FigureSpec f) {
+    BandFastLines(&f);
     if (auto fig = Render(f)) s.AddFigure(*fig);
   }
 

@@ -37,9 +37,10 @@ ordered_json ReadJson(const fs::path& p) {
   }
 }
 
-/// Simulates the first scenario of `p` with `spec` and returns its trace.
-TraceTable SimulateTrace(const problem::Problem& p, const control::ControllerSpec& spec) {
-  const scenario::Scenario& s = p.scenarios.front();
+/// Simulates scenario `index` of `p` with `spec` and returns its trace.
+TraceTable SimulateTrace(const problem::Problem& p, const control::ControllerSpec& spec,
+                         std::size_t index = 0) {
+  const scenario::Scenario& s = p.scenarios.at(index);
   const auto controller = control::MakeController(spec, p.airframe);
   const std::int64_t decimation =
       std::max<std::int64_t>(1, std::llround(p.output.trace_period / p.simulation.sample_period));
@@ -330,35 +331,63 @@ RunData LoadRun(const std::string& dir, bool simulate) {
     r.inputs.push_back("lyapunov.csv");
   }
   const bool tuned = !r.tune.is_null();
-  if (fs::exists(d / "trace.csv")) {
-    TraceTable t = ParseTraceCsv(ReadText(d / "trace.csv"), (d / "trace.csv").string());
-    t.label = tuned ? "tuned" : "run";
-    t.source = "trace.csv";
-    if (r.problem) t.controller = r.problem->controller.type;
-    if (r.problem && !r.problem->scenarios.empty()) t.scenario = r.problem->scenarios.front().name;
-    if (!r.metrics.is_null() && r.metrics.contains("scenario") && r.metrics["scenario"].is_string()) {
-      t.scenario = r.metrics["scenario"].get<std::string>();
+  // Every scenario's trace: trace.csv is the first scenario's, trace_<name>.csv the others'
+  // (simulate and tune write them all). A scenario without its file is re-simulated when
+  // `simulate` allows, so that a run of an older quadtune still shows every scenario.
+  // The run's scenarios in the order of its metrics.json (a simulate --scenario run holds one),
+  // else the problem's.
+  std::vector<std::string> names;
+  if (r.metrics.contains("scenarios") && r.metrics["scenarios"].is_array()) {
+    for (const auto& m : r.metrics["scenarios"]) {
+      if (m.is_object() && m.contains("scenario") && m["scenario"].is_string()) names.push_back(m["scenario"].get<std::string>());
     }
-    r.traces.push_back(std::move(t));
-    r.inputs.push_back("trace.csv");
-  } else if (simulate && r.problem && !r.problem->scenarios.empty()) {
-    TraceTable t = SimulateTrace(*r.problem, r.problem->controller);
-    t.label = tuned ? "tuned" : "run";
-    t.source = "re-simulated by the report from problem.yaml (the run wrote no trace.csv)";
-    r.traces.push_back(std::move(t));
   }
-  if (simulate && tuned && r.problem && !r.problem->scenarios.empty() &&
-      r.tune.contains("initial_gains") && r.tune["initial_gains"].is_object()) {
+  if (names.empty() && r.problem) {
+    for (const auto& sc : r.problem->scenarios) names.push_back(sc.name);
+  }
+  if (names.empty()) names.emplace_back();
+  const auto index_in_problem = [&r](const std::string& name) -> std::optional<std::size_t> {
+    if (!r.problem) return std::nullopt;
+    for (std::size_t k = 0; k < r.problem->scenarios.size(); ++k) {
+      if (r.problem->scenarios[k].name == name) return k;
+    }
+    return std::nullopt;
+  };
+  const bool assurance_run = fs::exists(d / "stress.json") || fs::exists(d / "guarantee.json");
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    // A stress or guarantee run holds the worst member's trace.csv only.
+    if (i > 0 && assurance_run) break;
+    const std::string file = i == 0 ? "trace.csv" : "trace_" + names[i] + ".csv";
+    const std::optional<std::size_t> k = index_in_problem(names[i]);
+    if (fs::exists(d / file)) {
+      TraceTable t = ParseTraceCsv(ReadText(d / file), (d / file).string());
+      t.label = tuned ? "tuned" : "run";
+      t.source = file;
+      if (r.problem) t.controller = r.problem->controller.type;
+      t.scenario = names[i];
+      r.traces.push_back(std::move(t));
+      r.inputs.push_back(file);
+    } else if (simulate && k) {
+      TraceTable t = SimulateTrace(*r.problem, r.problem->controller, *k);
+      t.label = tuned ? "tuned" : "run";
+      t.source = "re-simulated by the report from problem.yaml (the run wrote no " + file + ")";
+      r.traces.push_back(std::move(t));
+    }
+  }
+  if (simulate && tuned && r.problem && r.tune.contains("initial_gains") && r.tune["initial_gains"].is_object()) {
     const control::ControllerSpec initial =
         GainsFromJson(r.problem->controller, r.tune["initial_gains"]);
-    TraceTable t = SimulateTrace(*r.problem, initial);
-    t.label = "initial";
-    t.source = "simulated by the report from problem.yaml with tune.json initial_gains";
-    r.traces.push_back(std::move(t));
+    for (const std::string& name : names) {
+      const std::optional<std::size_t> k = index_in_problem(name);
+      if (!k) continue;
+      TraceTable t = SimulateTrace(*r.problem, initial, *k);
+      t.label = "initial";
+      t.source = "simulated by the report from problem.yaml with tune.json initial_gains";
+      r.traces.push_back(std::move(t));
+    }
   }
   // A stress or guarantee run: its problem.yaml and trace.csv are the worst member's; the
   // nominal member (nominal.yaml: the problem as written, same gains) is overlaid.
-  const bool assurance_run = fs::exists(d / "stress.json") || fs::exists(d / "guarantee.json");
   if (assurance_run && !r.traces.empty()) r.traces.front().label = "worst member";
   if (assurance_run && simulate && fs::exists(d / "nominal.yaml")) {
     const problem::Problem nominal = problem::LoadProblemFile((d / "nominal.yaml").string());

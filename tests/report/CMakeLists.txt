@@ -5,6 +5,7 @@
 set(_report_tests report_unit_test report_golden_test report_browser_test)
 quadtune_add_test(report_unit_test SOURCES report_unit_test.cc
   LIBS quadtune::report quadtune::problem nlohmann_json::nlohmann_json)
+quadtune_add_test(report_figures_math_test SOURCES figures_math_test.cc LIBS quadtune::report)
 quadtune_add_test(output_dir_test SOURCES output_dir_test.cc LIBS quadtune::report)
 quadtune_add_test(report_golden_test SOURCES report_golden_test.cc
   LIBS nlohmann_json::nlohmann_json LABELS integration)
