@@ -190,11 +190,18 @@ std::string RenderHtml(const Document& doc) {
       << "</td></tr>\n";
   }
   o << "</tbody></table>\n</section>\n";
-  o << "<nav><b>Contents</b><ol>\n";
-  for (const auto& s : doc.sections) {
-    o << "<li><a href=\"#" << Escape(s.id) << "\">" << Escape(s.title) << "</a></li>\n";
-  }
-  o << "</ol></nav>\n";
+  // The first screen is the verdict and the time response (a "response" section leading the
+  // document); the contents follow them.
+  const auto contents = [&o, &doc]() {
+    o << "<nav><b>Contents</b><ol>\n";
+    for (const auto& s : doc.sections) {
+      o << "<li><a href=\"#" << Escape(s.id) << "\">" << Escape(s.title) << "</a></li>\n";
+    }
+    o << "</ol></nav>\n";
+  };
+  const bool response_first = !doc.sections.empty() && doc.sections.front().id == "response";
+  if (!response_first) contents();
+  bool first_section = true;
   for (const auto& s : doc.sections) {
     o << "<section id=\"" << Escape(s.id) << "\">\n<h2>" << Escape(s.title) << "</h2>\n";
     for (const auto& b : s.blocks) {
@@ -216,6 +223,8 @@ std::string RenderHtml(const Document& doc) {
       }
     }
     o << "</section>\n";
+    if (first_section && response_first) contents();
+    first_section = false;
   }
   o << "</body>\n</html>\n";
   return o.str();

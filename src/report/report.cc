@@ -22,6 +22,7 @@
 #include "report/output_dir.h"
 #include "report/plots.h"
 #include "report/report_internal.h"
+#include "report/step_response.h"
 #include "report/run_data.h"
 
 namespace quadtune::report {
@@ -1100,7 +1101,46 @@ struct Builder {
                                         "value column combines them as the objective does."
                                       : "");
     s.AddTable(std::move(t));
+    GoalChart(s, goals);
     doc.sections.push_back(std::move(s));
+  }
+
+  /// Each goal's value / target, initial and tuned side by side, against the line 1 that
+  /// meets it (as systune's viewGoal): one look shows which goals bind and which got worse.
+  void GoalChart(Section& s, const std::vector<GoalRow>& goals) {
+    Panel pn{"goals: value / target (<= 1 meets the goal)", "", "value / target", {}, false, false, false, {}, {}};
+    Series initial{"initial gains", {}, {}, SeriesKind::kPoints, 1, {}};
+    Series value{tuned ? "tuned gains" : "this run's gains", {}, {}, SeriesKind::kPoints, 0, {}};
+    double lo = INFINITY, hi = -INFINITY;
+    for (std::size_t i = 0; i < goals.size(); ++i) {
+      const GoalRow& g = goals[i];
+      pn.xtics.push_back(g.metric + (g.hard ? " (hard)" : ""));
+      auto add = [&](Series& sr, const std::optional<double>& v, double dx) {
+        if (!v || !(g.target > 0.0) || !std::isfinite(*v)) return;
+        // A goal met exactly (0, e.g. no saturation) sits at the bottom of the log axis.
+        const double r = std::max(*v / g.target, 1e-4);
+        sr.x.push_back(static_cast<double>(i) + dx);
+        sr.y.push_back(r);
+        lo = std::min(lo, r);
+        hi = std::max(hi, r);
+      };
+      if (tuned) add(initial, g.initial, -0.12);
+      add(value, g.value, tuned ? 0.12 : 0.0);
+    }
+    if (value.x.empty() && initial.x.empty()) return;
+    pn.series.push_back(HLine(-0.5, static_cast<double>(goals.size()) - 0.5, 1.0, "target (value = target)"));
+    if (!initial.x.empty()) pn.series.push_back(initial);
+    pn.series.push_back(value);
+    pn.xmin = -0.5;
+    pn.xmax = static_cast<double>(goals.size()) - 0.5;
+    pn.log_y = hi / std::min(lo, 1.0) > 20.0;
+    pn.ymin = pn.log_y ? std::min(lo, 1.0) / 2.0 : 0.0;
+    pn.ymax = pn.log_y ? std::max(hi, 1.0) * 2.0 : std::max(hi, 1.0) * 1.15;
+    FigureSpec f{"goal_chart", "Goals at a glance", "", 1, 1, 900, 420, {pn}};
+    f.caption = std::string("Each goal's value divided by its target") + (tuned ? ", for the initial and the tuned gains" : "") +
+                "; at or below the dash-dotted line the goal is met. A value of 0 (a goal met exactly, such as no "
+                "saturation) is drawn at 1e-4." + (pn.log_y ? " Logarithmic axis." : "");
+    AddFigure(s, f);
   }
 
   void Tuning() {
@@ -2246,7 +2286,7 @@ struct Builder {
         }
         pr.series.push_back(HLine(tmin, tmax, 1.0, "limit w_max^2"));
         if (ro.w_min > 0.0) pr.series.push_back(HLine(tmin, tmax, ro.w_min * ro.w_min / w2max, "w_min^2"));
-        pr.series.push_back(HLine(tmin, tmax, 0.0, "0"));
+        pr.series.push_back(HLine(tmin, tmax, 0.0, ""));
         // The y range holds 0, the limit and 99% of the samples: a spike (at t = 0 the
         // controller meets the full initial error) is clipped, and said, instead of setting
         // the scale so that the rest and the limit line cannot be seen.
@@ -2282,6 +2322,94 @@ struct Builder {
       f.caption = "Linear velocities p' (left) and Euler-angle rates q' (right) " + ref("velocities") + ". " + cap;
       AddFigure(s, f);
     }
+  }
+
+  /// The scenario of `name` in the problem, or null.
+  const scenario::Scenario* ScenarioNamed(const std::string& name) const {
+    if (!p) return nullptr;
+    for (const auto& sc : p->scenarios) {
+      if (sc.name == name) return &sc;
+    }
+    return nullptr;
+  }
+
+  /// A setpoint: the reference holds still (its file spelling, setpoint or sinusoids without
+  /// motion, does not matter; a saved problem writes every reference as sinusoids).
+  static bool HoldsStill(const scenario::Reference& r) {
+    const auto still = [](const scenario::SinusoidSignal& sig) {
+      return std::all_of(sig.terms.begin(), sig.terms.end(),
+                         [](const scenario::SinusoidTerm& t) { return t.amplitude == 0.0 || t.omega == 0.0; });
+    };
+    return std::all_of(r.position().begin(), r.position().end(), still) && still(r.yaw());
+  }
+
+  /// The first screen after the verdict: the time response of the first scenario, before and
+  /// after tuning when the run is a tune, and the step-response numbers of setpoint scenarios.
+  void ResponseSection() {
+    if (run.traces.empty()) return;
+    const std::vector<TraceGroup> groups = TraceGroups();
+    const TraceGroup& g = groups.front();
+    const auto* tcol = g.traces.front()->Column("t_s");
+    if (!tcol || tcol->empty()) return;
+    Section s{"response", tuned ? "Time response before and after tuning" : "Time response", {}};
+    Panel ep{"position error ||p - p_r||", "t [s]", "||p - p_r|| [m]", {}, false, false, false, {}, {}};
+    Panel qp{"attitude error ||q - q_d||", "t [s]", "||q - q_d|| [deg]", {}, false, false, false, {}, {}};
+    for (std::size_t i = 0; i < g.traces.size(); ++i) {
+      ep.series.push_back(FromColumns(*g.traces[i], "t_s", {"ex_m", "ey_m", "ez_m"},
+                                      [](const std::vector<double>& v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); },
+                                      g.traces[i]->label, SeriesKind::kLine, g.styles[i]));
+      qp.series.push_back(FromColumns(*g.traces[i], "t_s", {"phi_rad", "phi_d_rad", "theta_rad", "theta_d_rad", "psi_rad", "psi_d_rad"},
+                                      [](const std::vector<double>& v) {
+                                        double acc = 0.0;
+                                        for (int k = 0; k < 3; ++k) {
+                                          const double d = std::remainder(v[2 * k] - v[2 * k + 1], 2.0 * M_PI);
+                                          acc += d * d;
+                                        }
+                                        return std::sqrt(acc) * 180.0 / M_PI;
+                                      },
+                                      g.traces[i]->label, SeriesKind::kLine, g.styles[i]));
+    }
+    FigureSpec f{"response", std::string(tuned ? "Before and after tuning" : "Time response") + g.title_suffix, "", 1, 2, 1000, 360, {ep, qp}};
+    f.caption = "The size of the position error and of the attitude error (yaw wrapped) over the run" +
+                std::string(tuned ? ", with the initial and the tuned gains" : "") + ". " + TraceCaption(g) +
+                (groups.size() > 1 ? " The other scenarios are in the time-response figures below." : "");
+    AddFigure(s, f);
+    StepTable(s, groups);
+    doc.sections.push_back(std::move(s));
+  }
+
+  /// Rise time, overshoot and settling time of each position axis of each setpoint scenario
+  /// (report/step_response.h): the numbers PX4 autotune and systune users compare.
+  void StepTable(Section& s, const std::vector<TraceGroup>& groups) {
+    Table t{"step-response", "Step response of setpoint scenarios", {"Scenario", "Gains", "Axis", "Step", "Rise time (10-90%)", "Overshoot", "Settling time (2%)", "Final error"}, {}, ""};
+    double period = 0.0;
+    for (const TraceGroup& g : groups) {
+      const scenario::Scenario* sc = ScenarioNamed(g.scenario);
+      if (!sc || !HoldsStill(sc->reference)) continue;
+      for (const TraceTable* tr : g.traces) {
+        const auto* tc = tr->Column("t_s");
+        if (!tc || tc->size() < 2) continue;
+        period = std::max(period, (*tc)[1] - (*tc)[0]);
+        const char* axes[3][2] = {{"x", "ex_m"}, {"y", "ey_m"}, {"z", "ez_m"}};
+        for (const auto& ax : axes) {
+          const auto* e = tr->Column(ax[1]);
+          if (!e) continue;
+          // A step is an initial offset above 1 mm: smaller ones are within sensor noise.
+          const auto r = MeasureStep(*tc, *e, 1e-3);
+          if (!r) continue;
+          t.rows.push_back({C(g.scenario), C(tr->label), C(ax[0]), C(Fmt(r->step, 3) + " m"),
+                            C(r->rise_time ? Fmt(*r->rise_time, 3) + " s" : "not reached", r->rise_time ? Mark::kNone : Mark::kWarn),
+                            C(Fmt(100.0 * r->overshoot, 3) + " %"),
+                            C(r->settling_time ? Fmt(*r->settling_time, 3) + " s" : "not settled", r->settling_time ? Mark::kNone : Mark::kWarn),
+                            C(Fmt(r->final_error, 3) + " m")});
+        }
+      }
+    }
+    if (t.rows.empty()) return;
+    t.note = "The step is the initial offset e(0) = p(0) - p_r on each axis with more than 1 mm; rise, overshoot and "
+             "settling are of the normalised response 1 - e(t)/e(0), read from the trace (one sample every " +
+             Fmt(period) + " s, crossings interpolated).";
+    s.AddTable(std::move(t));
   }
 
   std::optional<Figure> ConvergenceFigure() {
@@ -2406,12 +2534,18 @@ struct Builder {
   /// samples each, with "(min-max band)" in the legend.
   static void BandFastLines(FigureSpec* f) {
     const std::size_t px = static_cast<std::size_t>(std::max(100, f->width / std::max(1, f->cols) - 100));
+    bool banded = false;
     for (Panel& pn : f->panels) {
       for (Series& sr : pn.series) {
         if (sr.kind != SeriesKind::kLine || !TooFastToDraw(sr.y, px)) continue;
         const std::size_t slices = std::max<std::size_t>(1, std::min(px / 2, sr.x.size() / 5));
-        sr = Envelope(sr.x, sr.y, slices, sr.title.empty() ? std::string() : sr.title + " (min-max band)", sr.style);
+        sr = Envelope(sr.x, sr.y, slices, sr.title, sr.style);
+        banded = true;
       }
+    }
+    if (banded) {
+      f->caption += " Shaded: a signal too fast to draw as a line at this size, shown as the band between its "
+                    "minimum and maximum over slices of a few samples.";
     }
   }
 
@@ -2483,6 +2617,7 @@ struct Builder {
       Reproduce();
     } else {
       BuildVerdict();
+      ResponseSection();
       Reproduce();
     }
     Problem();
