@@ -241,6 +241,10 @@ std::string GnuplotScript(const FigureSpec& f, const std::string& output) {
     for (const Series& sr : p.series) {
       s << "$d" << block++ << " << EOD\n";
       for (std::size_t i = 0; i < sr.x.size() && i < sr.y.size(); ++i) {
+        if (sr.kind == SeriesKind::kThinLine && !std::isfinite(sr.x[i])) {
+          s << "\n";  // a blank line ends one polyline of the series
+          continue;
+        }
         s << Number(sr.x[i]) << " " << Number(sr.y[i]);
         if (sr.kind == SeriesKind::kBand) s << " " << Number(i < sr.y2.size() ? sr.y2[i] : sr.y[i]);
         s << "\n";

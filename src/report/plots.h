@@ -22,7 +22,8 @@ enum class SeriesKind {
   kPoints,     ///< Markers only (scatter).
   kSteps,      ///< Black step line without markers (running best).
   kBand,       ///< Filled band between y (lower) and y2 (upper): the envelope of a fast signal.
-  kThinLine,   ///< Thin line without markers, lightly drawn: one of many (parallel coordinates).
+  kThinLine,   ///< Thin line without markers: one of many (parallel coordinates); a non-finite
+               ///< x ends one polyline and starts the next.
 };
 
 struct Series {

@@ -1162,6 +1162,8 @@ struct Builder {
              "; starts: " + std::to_string(At(run.tune, "starts").size()) + ".";
     s.AddTable(std::move(t));
     if (auto f = ConvergenceFigure()) s.AddFigure(*f);
+    TrialsFigure(s);
+    ParallelFigure(s);
     if (auto f = ParetoFigure()) s.AddFigure(*f);
     SensitivityTable(s);
     const ordered_json& pareto = At(run.tune, "pareto");
@@ -2410,6 +2412,164 @@ struct Builder {
              "settling are of the normalised response 1 - e(t)/e(0), read from the trace (one sample every " +
              Fmt(period) + " s, crossings interpolated).";
     s.AddTable(std::move(t));
+  }
+
+  /// The evaluation number of each trial on the convergence figure's axis: the initial point is
+  /// 0, start s's evaluation i is 1 + (evaluations of the starts before s) + i.
+  std::vector<double> TrialAxis() const {
+    std::vector<long long> offset;
+    long long acc = 1;
+    for (const auto& st : At(run.tune, "starts")) {
+      offset.push_back(acc);
+      acc += At(st, "evaluations").is_number() ? At(st, "evaluations").get<long long>() : 0;
+    }
+    std::vector<double> x;
+    for (const Trial& t : run.trials) {
+      x.push_back(t.start < 0 ? 0.0
+                              : static_cast<double>((static_cast<std::size_t>(t.start) < offset.size() ? offset[static_cast<std::size_t>(t.start)] : 1) + t.index));
+    }
+    return x;
+  }
+
+  /// Every trial of the journal (not only the improvements): its cost, feasible or not, and how
+  /// far an infeasible one is from meeting the hard goals; the running best of each shows the
+  /// search's progress before the first feasible point as well as after it.
+  void TrialsFigure(Section& s) {
+    if (run.trials.empty()) return;
+    const std::vector<double> x = TrialAxis();
+    std::vector<std::size_t> order(run.trials.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(), [&x](std::size_t a, std::size_t b) { return x[a] < x[b]; });
+    Series feas{"feasible", {}, {}, SeriesKind::kPoints, 0, {}};
+    Series infeas{"infeasible", {}, {}, SeriesKind::kPoints, 1, {}};
+    Series best{"best feasible so far", {}, {}, SeriesKind::kSteps, 6, {}};
+    Series viol{"infeasible", {}, {}, SeriesKind::kPoints, 1, {}};
+    Series least{"smallest violation so far", {}, {}, SeriesKind::kSteps, 6, {}};
+    double best_cost = INFINITY, least_violation = INFINITY;
+    double lo = INFINITY, hi = -INFINITY, vlo = INFINITY, vhi = -INFINITY;
+    for (std::size_t i : order) {
+      const Trial& t = run.trials[i];
+      if (std::isfinite(t.cost)) {
+        (t.feasible ? feas : infeas).x.push_back(x[i]);
+        (t.feasible ? feas : infeas).y.push_back(t.cost);
+        lo = std::min(lo, t.cost);
+        hi = std::max(hi, t.cost);
+      }
+      if (t.feasible && t.cost < best_cost) {
+        best_cost = t.cost;
+        best.x.push_back(x[i]);
+        best.y.push_back(t.cost);
+      }
+      if (!t.feasible && std::isfinite(t.violation) && t.violation > 0.0) {
+        viol.x.push_back(x[i]);
+        viol.y.push_back(t.violation);
+        vlo = std::min(vlo, t.violation);
+        vhi = std::max(vhi, t.violation);
+        if (t.violation < least_violation) {
+          least_violation = t.violation;
+          least.x.push_back(x[i]);
+          least.y.push_back(t.violation);
+        }
+      }
+    }
+    if (!best.x.empty()) {
+      best.x.push_back(x[order.back()]);
+      best.y.push_back(best.y.back());
+    }
+    if (!least.x.empty()) {
+      least.x.push_back(x[order.back()]);
+      least.y.push_back(least.y.back());
+    }
+    Panel cp{"cost of every evaluation", "evaluation (all starts, in start order)", "cost (soft goals, normalised)", {}, false,
+             lo > 0 && hi / lo > 10.0, false, {}, {}};
+    for (Series* sr : {&infeas, &feas, &best}) {
+      if (!sr->x.empty()) cp.series.push_back(*sr);
+    }
+    if (cp.series.empty()) return;
+    FigureSpec f{"trials", "Every evaluation", "", 1, 1, 900, 440, {cp}};
+    const std::size_t n_infeasible = static_cast<std::size_t>(
+        std::count_if(run.trials.begin(), run.trials.end(), [](const Trial& t) { return !t.feasible; }));
+    if (!viol.x.empty()) {
+      Panel vp{"violation of the hard goals (infeasible evaluations)", "evaluation (all starts, in start order)",
+               "largest constraint (normalised, > 0: missed)", {viol, least}, false, vhi / vlo > 10.0, false, {}, {}};
+      f.rows = 2;
+      f.height = 760;
+      f.panels.push_back(vp);
+    }
+    f.caption = "All " + std::to_string(run.trials.size()) + " evaluations of journal.jsonl (" + std::to_string(n_infeasible) +
+                " infeasible), not only those that improved: the cost of each" +
+                (viol.x.empty() ? std::string(".")
+                                : std::string(", and below, how far each infeasible one is from meeting the hard goals (the largest "
+                                              "normalised constraint, value/target - 1). The smallest violation so far shows the "
+                                              "progress of the search before its first feasible point.")) +
+                (best.x.empty() ? " No evaluation was feasible." : "");
+    AddFigure(s, f);
+  }
+
+  /// Parallel coordinates of the gains: every evaluated point as a polyline across the tuned
+  /// gains, each at its place in its box (0 = min, 1 = max; log boxes on the log scale).
+  void ParallelFigure(Section& s) {
+    const ordered_json& params = At(run.tune, "parameters");
+    if (run.trials.empty() || !params.is_array() || params.empty()) return;
+    const std::size_t n = params.size();
+    std::vector<std::size_t> feasible, infeasible;
+    for (std::size_t i = 0; i < run.trials.size(); ++i) {
+      if (run.trials[i].u.size() != n) continue;
+      (run.trials[i].feasible && std::isfinite(run.trials[i].cost) ? feasible : infeasible).push_back(i);
+    }
+    std::stable_sort(feasible.begin(), feasible.end(), [this](std::size_t a, std::size_t b) { return run.trials[a].cost < run.trials[b].cost; });
+    // Thousands of polylines are a grey mass: the best tenth of the feasible points (1 to 50)
+    // are drawn in colour, and at most kMaxLines of the others, evenly spread over them.
+    constexpr std::size_t kMaxLines = 400;
+    const std::size_t n_best = feasible.empty() ? 0 : std::clamp<std::size_t>(feasible.size() / 10, 1, 50);
+    auto polylines = [&](const std::vector<std::size_t>& idx, std::size_t from, std::size_t to, std::string title, int style) {
+      Series sr{std::move(title), {}, {}, SeriesKind::kThinLine, style, {}};
+      const std::size_t count = to - from;
+      const std::size_t stride = std::max<std::size_t>(1, (count + kMaxLines - 1) / kMaxLines);
+      for (std::size_t k = from; k < to; k += stride) {
+        const Trial& t = run.trials[idx[k]];
+        for (std::size_t a = 0; a < n; ++a) {
+          sr.x.push_back(static_cast<double>(a));
+          sr.y.push_back(t.u[a]);
+        }
+        sr.x.push_back(NAN);
+        sr.y.push_back(NAN);
+      }
+      return std::make_pair(sr, stride);
+    };
+    Panel pn{"every evaluated point across the gains", "", "place in its box (0 = min, 1 = max)", {}, false, false, false, {}, {}};
+    std::vector<std::string> thinned;
+    const auto [inf, inf_stride] = polylines(infeasible, 0, infeasible.size(), "infeasible", 3);
+    if (!inf.x.empty()) pn.series.push_back(inf);
+    if (inf_stride > 1) thinned.push_back("every " + std::to_string(inf_stride) + "th infeasible point");
+    const auto [rest, rest_stride] = polylines(feasible, n_best, feasible.size(), "other feasible", 5);
+    if (!rest.x.empty()) pn.series.push_back(rest);
+    if (rest_stride > 1) thinned.push_back("every " + std::to_string(rest_stride) + "th of the other feasible points");
+    const auto [top, top_stride] = polylines(feasible, 0, n_best, "best " + std::to_string(n_best) + " feasible", 0);
+    if (!top.x.empty()) pn.series.push_back(top);
+    for (const char* which : {"initial", "tuned"}) {
+      Series sr{std::string(which) + " gains", {}, {}, SeriesKind::kLine, std::string(which) == "tuned" ? 6 : 1, {}};
+      for (std::size_t a = 0; a < n; ++a) {
+        const ordered_json& pa = params[a];
+        const auto v = NumAt(pa, which), mn = NumAt(pa, "min"), mx = NumAt(pa, "max");
+        if (!v || !mn || !mx || !(*mx > *mn)) break;
+        const bool log = StrAt(pa, "scale") == "log" && *mn > 0.0 && *v > 0.0;
+        sr.x.push_back(static_cast<double>(a));
+        sr.y.push_back(log ? std::log(*v / *mn) / std::log(*mx / *mn) : (*v - *mn) / (*mx - *mn));
+      }
+      if (sr.x.size() == n) pn.series.push_back(sr);
+    }
+    for (const auto& pa : params) pn.xtics.push_back(StrAt(pa, "name"));
+    pn.xmin = -0.2;
+    pn.xmax = static_cast<double>(n) - 0.8;
+    pn.ymin = -0.02;
+    pn.ymax = 1.02;
+    FigureSpec f{"parallel_gains", "Gains of every evaluation (parallel coordinates)", "", 1, 1, 1000, 480, {pn}};
+    f.caption = "Each evaluated point is a line across the tuned gains, at its place in each gain's box (log boxes on "
+                "the log scale). Where the best points bunch, the gain matters; where they spread, it hardly does; a "
+                "gain pressed to 0 or 1 wants a wider box." +
+                (thinned.empty() ? std::string() : " Drawn: " + Join(thinned, "; ") + " (all are in journal.jsonl).");
+    AddFigure(s, f);
   }
 
   std::optional<Figure> ConvergenceFigure() {

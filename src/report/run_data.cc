@@ -279,6 +279,35 @@ control::ControllerSpec GainsFromJson(const control::ControllerSpec& base,
   return spec;
 }
 
+std::vector<Trial> ParseTrials(const std::string& text) {
+  std::vector<Trial> trials;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    const ordered_json j = ordered_json::parse(line, nullptr, false);
+    if (j.is_discarded() || !j.is_object() || !j.contains("start") || !j.contains("u")) continue;
+    try {
+      Trial t;
+      t.start = j.at("start").get<int>();
+      t.index = j.at("index").get<int>();
+      t.stage = j.at("stage").get<int>();
+      t.u = j.at("u").get<std::vector<double>>();
+      t.cost = j.at("cost").is_number() ? j.at("cost").get<double>() : std::nan("");
+      t.feasible = j.at("feasible").get<bool>();
+      if (j.contains("constraints") && j.at("constraints").is_array()) {
+        for (const auto& c : j.at("constraints")) {
+          // A null constraint is a non-finite one: a run that failed.
+          t.violation = std::max(t.violation, c.is_number() ? c.get<double>() : INFINITY);
+        }
+      }
+      trials.push_back(std::move(t));
+    } catch (const ordered_json::exception&) {
+      continue;  // not a record of this format
+    }
+  }
+  return trials;
+}
+
 RunData LoadRun(const std::string& dir, bool simulate) {
   RunData r;
   r.dir = dir;
@@ -331,6 +360,10 @@ RunData LoadRun(const std::string& dir, bool simulate) {
     r.inputs.push_back("lyapunov.csv");
   }
   const bool tuned = !r.tune.is_null();
+  if (tuned && fs::exists(d / "journal.jsonl")) {
+    r.trials = ParseTrials(ReadText(d / "journal.jsonl"));
+    r.inputs.push_back("journal.jsonl");
+  }
   // Every scenario's trace: trace.csv is the first scenario's, trace_<name>.csv the others'
   // (simulate and tune write them all). A scenario without its file is re-simulated when
   // `simulate` allows, so that a run of an older quadtune still shows every scenario.

@@ -46,6 +46,19 @@ struct LyapunovRun {
 [[nodiscard]] std::vector<LyapunovRun> ParseLyapunovCsv(const std::string& text,
                                                         const std::string& file);
 
+/// One evaluation of a tune, as its journal (journal.jsonl) records it.
+struct Trial {
+  int start = 0, index = 0, stage = 0;  ///< start -1: the initial point.
+  std::vector<double> u;                ///< The point in the unit box of the search space.
+  double cost = 0.0;                    ///< NaN when not finite (a failed run).
+  bool feasible = false;
+  double violation = 0.0;               ///< max(0, largest constraint): how far from feasible.
+};
+
+/// The records of journal text (tune/journal.h's format); header, resume markers and torn
+/// lines are skipped: the report shows what a journal holds, and tune itself refuses a bad one.
+[[nodiscard]] std::vector<Trial> ParseTrials(const std::string& text);
+
 struct RunData {
   std::string dir;
   std::vector<std::string> inputs;  ///< Files of the run the report read.
@@ -71,6 +84,7 @@ struct RunData {
   /// Primary first (the run's gains), then "initial". A reproduce run: per scenario (the
   /// order of dob_dsc_metrics.json), "DOB-DSC" then "RB-SMC".
   std::vector<TraceTable> traces;
+  std::vector<Trial> trials;           ///< A tune's journal.jsonl (empty when absent).
   std::vector<std::string> notes;      ///< What the report could not use, and why.
 };
 
