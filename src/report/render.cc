@@ -61,7 +61,7 @@ constexpr const char* kCss = R"CSS(
 * { box-sizing: border-box; }
 body { font-family: "DejaVu Sans", "Helvetica Neue", Arial, sans-serif; color:#1f2328;
        margin: 0 auto; max-width: 1180px; padding: 18px 24px 40px; font-size: 15px;
-       line-height: 1.45; background:#fff; }
+       line-height: 1.45; background:#fff; overflow-wrap: break-word; }
 header h1 { font-size: 1.55em; margin: 0 0 2px; }
 header p.sub { margin: 0 0 12px; color: var(--info); }
 h2 { font-size: 1.25em; border-bottom: 1px solid var(--line); padding-bottom: 3px;
@@ -94,13 +94,22 @@ figure svg { width: 100%; height: auto; display: block; border: 1px solid var(--
 figcaption { font-size: 0.9em; color: #3b434b; margin-top: 4px; }
 figcaption b { color: #1f2328; }
 nav ol { columns: 2; margin: 4px 0 0; padding-left: 1.4em; font-size: 0.92em; }
+/* Narrow windows and paper: wide tables (goals per scenario, sensitivities) wrap inside their
+   cells instead of running past the page; overflow-wrap: anywhere lets a cell shrink below its
+   longest word. */
+@media (max-width: 900px) {
+  body { padding: 10px 8px 30px; font-size: 13px; }
+  table { font-size: 0.85em; }
+  th, td { padding: 2px 4px; overflow-wrap: anywhere; }
+}
 @page { size: auto; margin: 14mm 12mm 14mm 12mm; }
 @media print {
   body { max-width: none; padding: 0; font-size: 10pt; }
   * { -webkit-print-color-adjust: exact; print-color-adjust: exact; }
   h2 { break-after: avoid; page-break-after: avoid; }
   h3 { break-after: avoid; page-break-after: avoid; }
-  table { break-inside: auto; } tr { break-inside: avoid; page-break-inside: avoid; }
+  table { break-inside: auto; font-size: 8pt; } tr { break-inside: avoid; page-break-inside: avoid; }
+  th, td { padding: 1px 3px; overflow-wrap: anywhere; }
   thead { display: table-header-group; }
   #verdict { break-inside: avoid; page-break-inside: avoid; }
   figure svg { max-height: 235mm; width: auto; max-width: 100%; margin: 0 auto; border: none; }

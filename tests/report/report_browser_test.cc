@@ -6,6 +6,8 @@
 //
 // Skipped (GTEST_SKIP) only when /usr/bin/chromium is absent; setup.sh installs it, so CI runs
 // it. QUADTUNE_REPORT_SCREENSHOT=path keeps a copy of the screenshot.
+#include <fstream>
+
 #include <nlohmann/json.hpp>
 
 #include "report/report_runs.h"
@@ -120,6 +122,101 @@ TEST(ReportBrowserTest, OpensOfflineWithEveryFigureAndTable) {
   if (const char* keep = std::getenv("QUADTUNE_REPORT_SCREENSHOT"); keep && *keep) {
     fs::copy_file(png, keep, fs::copy_options::overwrite_existing);
   }
+}
+
+// Layout in a real browser at two widths. A desktop window of 1280 x 1000 px: the first screen
+// holds the verdict and, below it, the whole before/after time response. The printable width of
+// A4 (210 mm less the report's 2 x 12 mm @page margins, 186 mm = 703 px at 96 px/in) and the
+// desktop width: no table, figure or code block runs past the page. The report has no script,
+// so a measuring page of the test's own opens it twice in iframes (file access between local
+// files allowed) and writes what it measured into its DOM, which --dump-dom returns. Printing
+// to PDF must give a PDF.
+TEST(ReportBrowserTest, FirstScreenIsVerdictAndResponseAndNothingRunsPastThePage) {
+  QUADTUNE_REQUIRE_BINARY();
+  if (!fs::exists(kChromium)) {
+    GTEST_SKIP() << kChromium << " is not installed (Debian package chromium; bash setup.sh "
+                 "installs it): the browser layout check of report.html did not run";
+  }
+  TempDir tmp;
+  const fs::path run = tmp / "run";
+  ASSERT_TRUE(MakeTuneRun(run, tmp.path(), /*verify=*/false));
+  ASSERT_TRUE(Quadtune({"report", run.string()}, tmp.path()));
+  constexpr int kDesktopWidth = 1280, kDesktopHeight = 1000, kPrintWidth = 703;
+  const std::string url = "file://" + (run / "report.html").string();
+  const fs::path page = tmp / "measure.html";
+  {
+    std::ofstream out(page);
+    out << "<!DOCTYPE html><html><body>\n"
+        << "<iframe id=\"desktop\" src=\"" << url << "\" style=\"width:" << kDesktopWidth << "px;height:"
+        << kDesktopHeight << "px;border:0\"></iframe>\n"
+        << "<iframe id=\"print\" src=\"" << url << "\" style=\"width:" << kPrintWidth
+        << "px;height:1000px;border:0\"></iframe>\n<pre id=\"out\">pending</pre>\n"
+        << R"JS(<script>
+window.onload = function() {
+  var out = {};
+  ['desktop', 'print'].forEach(function(k) {
+    try {
+      var doc = document.getElementById(k).contentDocument;
+      var box = function(sel) {
+        var e = doc.querySelector(sel);
+        if (!e) return null;
+        var b = e.getBoundingClientRect();
+        return {top: b.top, bottom: b.bottom};
+      };
+      var width = doc.documentElement.clientWidth, over = [];
+      // A box past the page, or text past its box (a long path in a paragraph).
+      doc.querySelectorAll('body *').forEach(function(e) {
+        if (e.parentElement && e.parentElement.closest('svg')) return;  // the svg box is checked
+        var text_over = e.clientWidth > 0 && e.scrollWidth > e.clientWidth + 1 && e.tagName != 'PRE';
+        if (e.getBoundingClientRect().right > width + 1 || text_over) {
+          over.push(e.tagName + '#' + (e.id || '') + ' ' + (e.textContent || '').slice(0, 50));
+        }
+      });
+      out[k] = {verdict: box('#verdict'), response: box('#fig-response svg'), over: over,
+                scroll: doc.documentElement.scrollWidth, client: width};
+    } catch (err) { out[k] = {error: String(err)}; }
+  });
+  document.getElementById('out').textContent = 'MEASURED' + JSON.stringify(out) + 'END';
+};
+</script></body></html>
+)JS";
+  }
+  const fs::path profile = tmp / "chromium-profile";
+  fs::create_directories(profile);
+  const std::string flags =
+      std::string("DBUS_SESSION_BUS_ADDRESS=/dev/null timeout 90 ") + kChromium +
+      " --headless --no-sandbox --disable-gpu --disable-background-networking"
+      " --disable-component-update --disable-sync --no-first-run --proxy-server=127.0.0.1:9"
+      " --user-data-dir=" + ShellQuote(profile.string());
+  const fs::path dom = tmp / "measure_dom.html";
+  const std::string measure = flags + " --allow-file-access-from-files --window-size=2200,1200 --dump-dom " +
+                              ShellQuote("file://" + page.string()) + " >" + ShellQuote(dom.string()) +
+                              " 2>/dev/null </dev/null";
+  int status = std::system(measure.c_str());
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "chromium failed (status " << status << ")";
+  const std::string d = ReadText(dom);
+  const std::size_t a = d.find("MEASURED"), b = d.find("END", a);
+  ASSERT_TRUE(a != std::string::npos && b != std::string::npos) << d.substr(0, 2000);
+  const ordered_json m = ordered_json::parse(d.substr(a + 8, b - a - 8));
+  for (const char* k : {"desktop", "print"}) {
+    ASSERT_TRUE(m.contains(k) && !m[k].contains("error")) << m.dump();
+    EXPECT_TRUE(m[k]["over"].empty()) << k << ": runs past the page: " << m[k]["over"].dump();
+    EXPECT_LE(m[k]["scroll"].get<double>(), m[k]["client"].get<double>()) << k << ": the page scrolls sideways";
+    ASSERT_TRUE(m[k]["response"].is_object()) << k << ": no before/after response figure";
+    EXPECT_LT(m[k]["verdict"]["bottom"].get<double>(), m[k]["response"]["top"].get<double>()) << k;
+  }
+  EXPECT_LE(m["desktop"]["response"]["bottom"].get<double>(), kDesktopHeight)
+      << "the before/after response does not fit on the first screen: " << m["desktop"].dump();
+
+  const fs::path pdf = tmp / "report.pdf";
+  const std::string print = flags + " --no-pdf-header-footer --print-to-pdf=" + ShellQuote(pdf.string()) + " " +
+                            ShellQuote(url) + " >/dev/null 2>&1 </dev/null";
+  status = std::system(print.c_str());
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "chromium --print-to-pdf failed (status " << status << ")";
+  const std::string bytes = ReadText(pdf);
+  EXPECT_EQ(bytes.substr(0, 5), "%PDF-");
+  // Twenty-odd vector figures: far above the few kB of an empty PDF.
+  EXPECT_GT(bytes.size(), 200000u) << "the printed report looks empty";
 }
 
 }  // namespace
