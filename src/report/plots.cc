@@ -312,19 +312,28 @@ std::string GnuplotScript(const FigureSpec& f, const std::string& output) {
       for (std::size_t i = 0; i < p.xtics.size(); ++i) s << (i ? ", " : "") << Quote(p.xtics[i]) << " " << i;
       s << ") rotate by -30 noenhanced\n";
     }
-    if (p.series.empty()) {
+    // A series without points (a column the trace lacks) is left out: gnuplot refuses to plot
+    // an empty block. A panel with none says so.
+    if (std::none_of(p.series.begin(), p.series.end(), [](const Series& sr) { return !sr.x.empty(); })) {
+      block += static_cast<int>(p.series.size());
       s << "set label 1 \"no data\" at graph 0.5, graph 0.5 center\n"
         << "plot [0:1] [0:1] NaN notitle\n"
         << "unset label 1\n";
       continue;
     }
     s << "plot ";
+    bool first_plotted = true;
     for (std::size_t k = 0; k < p.series.size(); ++k) {
       const Series& sr = p.series[k];
+      if (sr.x.empty()) {
+        ++block;
+        continue;
+      }
       const int st = ((sr.style % kStyles) + kStyles) % kStyles;
       const std::size_t n = std::max<std::size_t>(sr.x.size(), 1);
       const std::size_t interval = std::max<std::size_t>(1, n / 8);
-      if (k > 0) s << ", \\\n     ";
+      if (!first_plotted) s << ", \\\n     ";
+      first_plotted = false;
       s << "$d" << block++ << (sr.kind == SeriesKind::kBand ? " using 1:2:3 " : " using 1:2 ");
       switch (sr.kind) {
         case SeriesKind::kLine:

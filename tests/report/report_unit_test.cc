@@ -16,6 +16,7 @@
 
 #include "common/errors.h"
 #include "report/report_runs.h"
+#include "problem/problem.h"
 #include "report/document.h"
 #include "report/format.h"
 #include "report/plots.h"
@@ -577,6 +578,86 @@ TEST(ReportBuildTest, AnInterruptedTuneIsNotCalledUnimprovedAndAnInfeasibleOneSa
   EXPECT_NE(r.markdown.find("not feasible: hard goal saturation_fraction fails in scenario 'nominal'"),
             std::string::npos)
       << r.markdown;
+}
+
+TEST(ReportTrialsTest, ParsesRecordsAndSkipsHeaderMarkersAndTornLines) {
+  const std::string text =
+      "{\"fingerprint\":\"ab\",\"format\":2}\n"
+      "{\"start\":-1,\"index\":0,\"stage\":-1,\"u\":[0.5,0.5],\"cost\":2.5,\"constraints\":[3.0],\"feasible\":false}\n"
+      "{\"start\":0,\"index\":0,\"stage\":0,\"u\":[0.1,0.9],\"cost\":null,\"constraints\":[null],\"feasible\":false}\n"
+      "{\"resumed\":2}\n"
+      "{\"start\":0,\"index\":1,\"stage\":0,\"u\":[0.2,0.8],\"cost\":1.5,\"constraints\":[-0.5],\"feasible\":true}\n"
+      "{\"start\":0,\"index\":2,\"st";  // torn by a kill
+  const std::vector<Trial> t = ParseTrials(text);
+  ASSERT_EQ(t.size(), 3u);
+  EXPECT_EQ(t[0].start, -1);
+  EXPECT_DOUBLE_EQ(t[0].violation, 3.0);
+  EXPECT_TRUE(std::isnan(t[1].cost)) << "a null cost is a failed run";
+  EXPECT_TRUE(std::isinf(t[1].violation)) << "a null constraint is a failed run";
+  EXPECT_TRUE(t[2].feasible);
+  EXPECT_EQ(t[2].violation, 0.0) << "a met constraint is no violation";
+  EXPECT_EQ(t[2].u, (std::vector<double>{0.2, 0.8}));
+}
+
+TEST(ReportTrialsTest, EveryEvaluationAndTheParallelCoordinatesComeFromTheJournal) {
+  TempDir tmp;
+  fs::copy_file(SourceDir() / "problems" / "smoke.yaml", tmp / "problem.yaml");
+  ordered_json tune = TuneRun();
+  tune["starts"] = ordered_json::array({{{"evaluations", 3}}});
+  tune["parameters"] = ordered_json::array({{{"name", "K1"}, {"min", 1.0}, {"max", 100.0}, {"scale", "log"}, {"initial", 10.0}, {"tuned", 1.0}},
+                                            {{"name", "L1"}, {"min", 0.0}, {"max", 4.0}, {"scale", "linear"}, {"initial", 1.0}, {"tuned", 3.0}}});
+  WriteText(tmp / "tune.json", tune.dump(2));
+  std::string journal = "{\"fingerprint\":\"ab\",\"format\":2}\n";
+  const char* records[] = {
+      R"({"start":-1,"index":0,"stage":-1,"u":[0.5,0.25],"cost":4.0,"constraints":[2.0],"feasible":false})",
+      R"({"start":0,"index":0,"stage":0,"u":[0.9,0.1],"cost":3.0,"constraints":[0.5],"feasible":false})",
+      R"({"start":0,"index":1,"stage":0,"u":[0.1,0.7],"cost":2.0,"constraints":[-1.0],"feasible":true})",
+      R"({"start":0,"index":2,"stage":0,"u":[0.0,0.75],"cost":1.0,"constraints":[-1.0],"feasible":true})"};
+  for (const char* r : records) journal += std::string(r) + "\n";
+  WriteText(tmp / "journal.jsonl", journal);
+  ReportContext ctx;
+  ctx.simulate_traces = false;
+  const BuiltReport r = BuildReport(tmp.path().string(), ctx);
+  const auto figure = [&r](const std::string& id) -> std::string {
+    for (const auto& [name, svg] : r.figures) {
+      if (name == id + ".svg") return svg;
+    }
+    return "";
+  };
+  EXPECT_NE(r.markdown.find("All 4 evaluations of journal.jsonl (2 infeasible)"), std::string::npos) << r.markdown;
+  EXPECT_NE(r.markdown.find("smallest violation so far"), std::string::npos) << r.markdown;
+  const std::string trials = figure("trials");
+  ASSERT_FALSE(trials.empty());
+  EXPECT_NE(trials.find("best feasible so far"), std::string::npos);
+  EXPECT_NE(trials.find("smallest violation so far"), std::string::npos);
+  const std::string parallel = figure("parallel_gains");
+  ASSERT_FALSE(parallel.empty());
+  for (const char* label : {"K1", "L1", "tuned gains", "initial gains", "best 1 feasible", "infeasible"}) {
+    EXPECT_NE(parallel.find(label), std::string::npos) << label;
+  }
+  // Without a journal neither figure is drawn (and nothing else breaks).
+  fs::remove(tmp / "journal.jsonl");
+  const BuiltReport none = BuildReport(tmp.path().string(), ctx);
+  EXPECT_EQ(none.markdown.find("Every evaluation"), std::string::npos);
+  EXPECT_EQ(none.markdown.find("parallel coordinates"), std::string::npos);
+}
+
+TEST(ReportBuildTest, ATuneReportShowsEveryScenarioAndItsTunedTraceFiles) {
+  TempDir tmp;
+  // Two scenarios, each with its trace file as tune writes them.
+  const problem::Problem p = problem::LoadProblemFile((SourceDir() / "problems" / "quad_450.yaml").string());
+  ASSERT_GE(p.scenarios.size(), 2u);
+  fs::copy_file(SourceDir() / "problems" / "quad_450.yaml", tmp / "problem.yaml");
+  WriteText(tmp / "tune.json", TuneRun().dump(2));
+  const std::string header = "t_s,x_m,y_m,z_m,ex_m,ey_m,ez_m\n0,0,0,0,0.1,0,0\n1,0,0,0,0.05,0,0\n2,0,0,0,0.01,0,0\n";
+  WriteText(tmp / "trace.csv", header);
+  WriteText(tmp / ("trace_" + p.scenarios[1].name + ".csv"), header);
+  ReportContext ctx;
+  ctx.simulate_traces = false;
+  const BuiltReport r = BuildReport(tmp.path().string(), ctx);
+  EXPECT_NE(r.markdown.find("Scenario " + p.scenarios[1].name), std::string::npos) << r.markdown;
+  EXPECT_NE(r.markdown.find("\"tuned\" trace_" + p.scenarios[1].name + ".csv"), std::string::npos) << r.markdown;
+  EXPECT_EQ(r.markdown.find("the figures show the first scenario"), std::string::npos) << r.markdown;
 }
 
 }  // namespace
