@@ -1,5 +1,9 @@
 // Trace: the samples of a run decimated to a trace period, and its CSV form (SI units, one
-// column per signal, a header row).
+// column per signal, a header row). Most names end in their unit (x_m, phi_dot_radps, tau1_Nm);
+// the header is an interface (golden files, users' scripts), so these keep unit-less names:
+//   d*, dhat*, dtilde*            force disturbance d, d-hat, d - d-hat          [m/s^2]
+//   tau_d*, tauhat*, tautilde*    torque disturbance tau_d = J^-1 torque, ...    [rad/s^2]
+//   w*_sq, w*_sq_flown            squared rotor speed commanded, flown           [rad^2/s^2]
 #pragma once
 
 #include <cstdint>
