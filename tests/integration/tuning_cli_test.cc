@@ -59,7 +59,7 @@ TEST(DefaultSearch, RunsCmaesThenMinimaxWithTheSameBytesForOneAndTwoThreads) {
   QUADTUNE_REQUIRE_BINARY();
   TempDir tmp;
   const fs::path problem = SmokeWithDefaultSearch(tmp.path(), 60);
-  std::string journal[2];
+  std::string journal[2], trace[2];
   double best[2] = {0, 0};
   for (int t = 1; t <= 2; ++t) {
     const fs::path out = tmp.path() / ("run" + std::to_string(t));
@@ -80,7 +80,22 @@ TEST(DefaultSearch, RunsCmaesThenMinimaxWithTheSameBytesForOneAndTwoThreads) {
     best[t - 1] = j["best_cost"].get<double>();
     // The problem written into the run directory names the stages that ran.
     EXPECT_NE(Read(out / "problem.yaml").find("algorithm: cmaes"), std::string::npos);
+    // The tuned gains' trace of every scenario: what `simulate problem.yaml` writes, byte for
+    // byte (the report draws them; the same gains, problem and integrator give the same run).
+    trace[t - 1] = Read(out / "trace.csv");
+    EXPECT_GT(std::count(trace[t - 1].begin(), trace[t - 1].end(), '\n'), 10) << "trace.csv of the tuned gains";
+    const fs::path sim = tmp.path() / ("sim" + std::to_string(t));
+    const ProcessResult s = RunQuadtune({"simulate", (out / "problem.yaml").string(), "--out", sim.string(), "--no-report"}, tmp.path());
+    ASSERT_TRUE(s.exited && s.exit_code == 0) << s.Describe();
+    EXPECT_EQ(trace[t - 1], Read(sim / "trace.csv"));
+    for (const auto& e : fs::directory_iterator(sim)) {
+      const std::string name = e.path().filename().string();
+      if (name.rfind("trace_", 0) == 0) {
+        EXPECT_EQ(Read(out / name), Read(e.path())) << name;
+      }
+    }
   }
+  EXPECT_EQ(trace[0], trace[1]) << "the same trace for 1 and 2 threads";
   // The starts run in parallel with two threads, so the journal's lines come in another
   // order; as a set they are the same bytes.
   const auto sorted = [](const std::string& text) {
