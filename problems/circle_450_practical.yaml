@@ -64,4 +64,4 @@ scenarios:
         - {axis: y, amplitude: 0.02, omega: 0.1, phase: 1.0}
     torque_disturbance:                   # slow roll torque: 0.01 rad/s^2 at 0.2 rad/s
       sinusoids:
-        - {axis: x, amplitude: 0.01, omega: 0.2}
+        - {axis: x, amplitude_rad_s2: 0.01, omega: 0.2}

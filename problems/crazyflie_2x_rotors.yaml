@@ -116,9 +116,9 @@ scenarios:
       # ASSUMED: propeller imbalance / CoM offset of ~0.5 mm: 1.5e-4 N m on roll and pitch at
       # 2 Hz and 1.5 Hz, 1e-5 N m on yaw (the yaw authority 4 c w_h^2 is only 1.6e-3 N m).
       sinusoids:
-        - {axis: x, torque_amplitude: 1.5e-4, frequency_hz: 2}
-        - {axis: y, torque_amplitude: 1.5e-4, frequency_hz: 1.5, phase_deg: 30}
-        - {axis: z, torque_amplitude: 1.0e-5, frequency_hz: 0.5}
+        - {axis: x, amplitude_Nm: 1.5e-4, frequency_hz: 2}
+        - {axis: y, amplitude_Nm: 1.5e-4, frequency_hz: 1.5, phase_deg: 30}
+        - {axis: z, amplitude_Nm: 1.0e-5, frequency_hz: 0.5}
   - name: figure_eight_noisy
     # The same flight with measurement noise on the attitude and its rate, held over 2 ms
     # (simulation.noise_period; the Crazyflie's attitude loop runs at 500 Hz). ASSUMED levels
@@ -144,7 +144,7 @@ scenarios:
         - {time: 12, rise_time: 0.5, value: [0.5, 0.3, 0]}
     torque_disturbance:
       sinusoids:
-        - {axis: x, torque_amplitude: 1.5e-4, frequency_hz: 2}
-        - {axis: y, torque_amplitude: 1.5e-4, frequency_hz: 1.5, phase_deg: 30}
-        - {axis: z, torque_amplitude: 1.0e-5, frequency_hz: 0.5}
+        - {axis: x, amplitude_Nm: 1.5e-4, frequency_hz: 2}
+        - {axis: y, amplitude_Nm: 1.5e-4, frequency_hz: 1.5, phase_deg: 30}
+        - {axis: z, amplitude_Nm: 1.0e-5, frequency_hz: 0.5}
     noise: {q_variance_rad2: 1.2e-5, q_dot_variance_rad2_s2: 2.7e-5, seed: 7}

@@ -119,9 +119,9 @@ scenarios:
       # tau_d = [sin(8 pi t)/sqrt(3)/Jxx, sin(pi t)/sqrt(3)/Jyy, cos(4 pi t)/sqrt(3)/Jzz]:
       # a torque of 1/sqrt(3) N m per axis, divided by that axis' inertia.
       sinusoids:
-        - {axis: x, torque_amplitude: 0.5773502691896258, omega_over_pi: 8}
-        - {axis: y, torque_amplitude: 0.5773502691896258, omega_over_pi: 1}
-        - {axis: z, torque_amplitude: 0.5773502691896258, omega_over_pi: 4, phase_deg: 90}
+        - {axis: x, amplitude_Nm: 0.5773502691896258, omega_over_pi: 8}
+        - {axis: y, amplitude_Nm: 0.5773502691896258, omega_over_pi: 1}
+        - {axis: z, amplitude_Nm: 0.5773502691896258, omega_over_pi: 4, phase_deg: 90}
   - name: noise
     # Section 4, Figure 6: Gaussian noise, mean 0, variance 0.001 on q and q'. UNSTATED: the
     # hold period (one integration step, 1 ms) and the seed.
@@ -135,7 +135,7 @@ scenarios:
     force_disturbance: {constant: [2.5, 1.25, 2]}
     torque_disturbance:
       sinusoids:
-        - {axis: x, torque_amplitude: 0.5773502691896258, omega_over_pi: 8}
-        - {axis: y, torque_amplitude: 0.5773502691896258, omega_over_pi: 1}
-        - {axis: z, torque_amplitude: 0.5773502691896258, omega_over_pi: 4, phase_deg: 90}
+        - {axis: x, amplitude_Nm: 0.5773502691896258, omega_over_pi: 8}
+        - {axis: y, amplitude_Nm: 0.5773502691896258, omega_over_pi: 1}
+        - {axis: z, amplitude_Nm: 0.5773502691896258, omega_over_pi: 4, phase_deg: 90}
     noise: {q_variance_rad2: 0.001, q_dot_variance_rad2_s2: 0.001, seed: 1}

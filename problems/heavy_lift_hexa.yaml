@@ -124,11 +124,11 @@ scenarios:
       # ASSUMED: a 7 mm centre-of-mass offset (1.0 N m on roll and pitch, constant, given here
       # as 1.0 / 0.79 = 1.266 rad/s^2), gust-induced moments of 1.5 N m at 0.5-0.8 Hz and
       # 0.3 N m on yaw.
-      constant: [1.266, -1.266, 0]
+      constant_rad_s2: [1.266, -1.266, 0]
       sinusoids:
-        - {axis: x, torque_amplitude: 1.5, frequency_hz: 0.8}
-        - {axis: y, torque_amplitude: 1.5, frequency_hz: 0.5, phase_deg: 30}
-        - {axis: z, torque_amplitude: 0.3, frequency_hz: 0.3}
+        - {axis: x, amplitude_Nm: 1.5, frequency_hz: 0.8}
+        - {axis: y, amplitude_Nm: 1.5, frequency_hz: 0.5, phase_deg: 30}
+        - {axis: z, amplitude_Nm: 0.3, frequency_hz: 0.3}
   - name: figure_eight_climb_noisy
     # The same flight with measurement noise on the attitude and its rate, held over 4 ms.
     # ASSUMED levels of an autopilot-class IMU and estimator: 0.2 deg rms on q, 0.5 deg/s
@@ -154,9 +154,9 @@ scenarios:
       steps:
         - {time: 14, rise_time: 1.0, value: [0.6, 0.7, -0.2]}
     torque_disturbance:
-      constant: [1.266, -1.266, 0]
+      constant_rad_s2: [1.266, -1.266, 0]
       sinusoids:
-        - {axis: x, torque_amplitude: 1.5, frequency_hz: 0.8}
-        - {axis: y, torque_amplitude: 1.5, frequency_hz: 0.5, phase_deg: 30}
-        - {axis: z, torque_amplitude: 0.3, frequency_hz: 0.3}
+        - {axis: x, amplitude_Nm: 1.5, frequency_hz: 0.8}
+        - {axis: y, amplitude_Nm: 1.5, frequency_hz: 0.5, phase_deg: 30}
+        - {axis: z, amplitude_Nm: 0.3, frequency_hz: 0.3}
     noise: {q_variance_rad2: 1.2e-5, q_dot_variance_rad2_s2: 7.6e-5, seed: 7}

@@ -141,11 +141,11 @@ scenarios:
       # ASSUMED: a 3 mm centre-of-mass offset (0.05 N m on roll and pitch, constant, given
       # here as 0.05 / 0.029125 = 1.717 rad/s^2) and propeller imbalance of 0.03 N m at 2-3 Hz;
       # 0.01 N m on yaw.
-      constant: [1.717, -1.717, 0]
+      constant_rad_s2: [1.717, -1.717, 0]
       sinusoids:
-        - {axis: x, torque_amplitude: 0.03, frequency_hz: 3}
-        - {axis: y, torque_amplitude: 0.03, frequency_hz: 2, phase_deg: 30}
-        - {axis: z, torque_amplitude: 0.01, frequency_hz: 0.5}
+        - {axis: x, amplitude_Nm: 0.03, frequency_hz: 3}
+        - {axis: y, amplitude_Nm: 0.03, frequency_hz: 2, phase_deg: 30}
+        - {axis: z, amplitude_Nm: 0.01, frequency_hz: 0.5}
   - name: climbing_circle_noisy
     # The same flight with measurement noise on the attitude and its rate, held over 4 ms.
     # ASSUMED levels of a PX4-class IMU and estimator: 0.2 deg rms on q, 0.5 deg/s rms on q'.
@@ -170,11 +170,11 @@ scenarios:
       steps:
         - {time: 11, rise_time: 0.3, value: [1.2, -0.9, 0]}
     torque_disturbance:
-      constant: [1.717, -1.717, 0]
+      constant_rad_s2: [1.717, -1.717, 0]
       sinusoids:
-        - {axis: x, torque_amplitude: 0.03, frequency_hz: 3}
-        - {axis: y, torque_amplitude: 0.03, frequency_hz: 2, phase_deg: 30}
-        - {axis: z, torque_amplitude: 0.01, frequency_hz: 0.5}
+        - {axis: x, amplitude_Nm: 0.03, frequency_hz: 3}
+        - {axis: y, amplitude_Nm: 0.03, frequency_hz: 2, phase_deg: 30}
+        - {axis: z, amplitude_Nm: 0.01, frequency_hz: 0.5}
     noise: {q_variance_rad2: 1.2e-5, q_dot_variance_rad2_s2: 7.6e-5, seed: 7}
 uncertainty:
   # What the controller does not know: the plant's mass (payload, battery) within +-20% and its

@@ -67,10 +67,10 @@ scenarios:
       sinusoids: []
       steps: []
     torque_disturbance:
-      constant: [0, 0, 0]
-      sinusoids: [{axis: x, amplitude: 7.0408569413369007, omega: 25.132741228718345, phase: 0}, {axis: y, amplitude: 6.8325475643742699, omega: 3.1415926535897931, phase: 0}, {axis: z, amplitude: 4.1928124124155834, omega: 12.566370614359172, phase: 1.5707963267948966}]
+      constant_rad_s2: [0, 0, 0]
+      sinusoids: [{axis: x, amplitude_rad_s2: 7.0408569413369007, omega: 25.132741228718345, phase: 0}, {axis: y, amplitude_rad_s2: 6.8325475643742699, omega: 3.1415926535897931, phase: 0}, {axis: z, amplitude_rad_s2: 4.1928124124155834, omega: 12.566370614359172, phase: 1.5707963267948966}]
       steps: []
-    noise: {q_variance: 0, q_dot_variance: 0, seed: 0}
+    noise: {q_variance_rad2: 0, q_dot_variance_rad2_s2: 0, seed: 0}
     mass_scale: 1
   - name: "noise"
     reference:
@@ -97,10 +97,10 @@ scenarios:
       sinusoids: []
       steps: []
     torque_disturbance:
-      constant: [0, 0, 0]
-      sinusoids: [{axis: x, amplitude: 7.0408569413369007, omega: 25.132741228718345, phase: 0}, {axis: y, amplitude: 6.8325475643742699, omega: 3.1415926535897931, phase: 0}, {axis: z, amplitude: 4.1928124124155834, omega: 12.566370614359172, phase: 1.5707963267948966}]
+      constant_rad_s2: [0, 0, 0]
+      sinusoids: [{axis: x, amplitude_rad_s2: 7.0408569413369007, omega: 25.132741228718345, phase: 0}, {axis: y, amplitude_rad_s2: 6.8325475643742699, omega: 3.1415926535897931, phase: 0}, {axis: z, amplitude_rad_s2: 4.1928124124155834, omega: 12.566370614359172, phase: 1.5707963267948966}]
       steps: []
-    noise: {q_variance: 0.001, q_dot_variance: 0.001, seed: 1}
+    noise: {q_variance_rad2: 0.001, q_dot_variance_rad2_s2: 0.001, seed: 1}
     mass_scale: 1
 certify:
   mode: strict

@@ -222,7 +222,7 @@ Diagnosis Diagnose(const problem::Problem& problem) {
                                     " reaches " + Num(tau_peak[k]) + " rad/s^2, " +
                                     Num(100 * tau_peak[k] / accel_auth[k]) +
                                     "% of the rotors' authority about hover (" + Num(accel_auth[k]) +
-                                    " rad/s^2; torque_disturbance is an angular acceleration, N m / J)"});
+                                    " rad/s^2; an _Nm key of torque_disturbance is divided by J)"});
       }
     }
     out.scenarios.push_back(std::move(sd));

@@ -194,7 +194,6 @@ InitResult InitProblem(const InitSpec& spec) {
   const double com_offset = 0.012 * l;          // m
   const double com_torque = m * g * com_offset;  // N m
   const double imbalance = 0.7 * com_torque;     // N m
-  const Eigen::Vector3d tau_const(com_torque / J[0], -com_torque / J[1], 0.0);  // rad/s^2
 
   // The start: on the reference (a hand-over in flight at its velocity and attitude), or, for
   // the setpoint, at rest 0.98 m off.
@@ -339,13 +338,14 @@ InitResult InitProblem(const InitSpec& spec) {
     s += "    torque_disturbance:\n";
     if (!noisy) {
       s += "      # ASSUMED: a " + Num(1000 * com_offset) + " mm centre-of-mass offset (" + Num(com_torque) +
-           " N m on roll and pitch; `constant` is an angular\n"
-           "      # acceleration, N m / J) and propeller imbalance (`torque_amplitude` in N m).\n";
+           " N m on roll and pitch) and propeller\n"
+           "      # imbalance, as torques in N m (the _Nm keys; divided by J at load: the _rad_s2 keys\n"
+           "      # give the angular acceleration itself).\n";
     }
-    s += "      constant: " + Vec(tau_const) + "   # rad/s^2\n";
+    s += "      constant_Nm: " + Vec(Eigen::Vector3d(com_torque, -com_torque, 0.0)) + "\n";
     s += "      sinusoids:\n";
-    s += "        - {axis: x, torque_amplitude: " + Num(imbalance) + ", frequency_hz: 3}\n";
-    s += "        - {axis: y, torque_amplitude: " + Num(imbalance) + ", frequency_hz: 2, phase_deg: 30}\n";
+    s += "        - {axis: x, amplitude_Nm: " + Num(imbalance) + ", frequency_hz: 3}\n";
+    s += "        - {axis: y, amplitude_Nm: " + Num(imbalance) + ", frequency_hz: 2, phase_deg: 30}\n";
     if (noisy) {
       s += "    # ASSUMED: 0.2 deg rms on q and 0.5 deg/s rms on q' (a PX4-class IMU and estimator).\n";
       s += "    noise: {q_std_deg: 0.2, q_dot_std_deg_s: 0.5, seed: 7}\n";

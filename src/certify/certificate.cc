@@ -11,6 +11,7 @@
 #include "certify/json_support.h"
 #include "certify/quadratic.h"
 #include "common/errors.h"
+#include "common/text.h"
 
 namespace quadtune::certify {
 
@@ -282,16 +283,20 @@ std::string VerdictSummary(const Certificate& c) {
                         : c.verdict == "not_certified" ? "NOT CERTIFIED"
                                                        : "UNKNOWN";
   char buf[2048];
+  // The verdict, then why: one reason per line, the first failing condition and its margin
+  // first (an explanation without its reasons, from elsewhere, is wrapped as one).
+  std::string s = verdict + " (mode " + std::string(ToString(c.mode)) + ", evidence " +
+                  std::string(ToString(c.evidence)) + ")\n";
+  const std::vector<std::string> reasons =
+      c.reasons.empty() && !c.explanation.empty() ? std::vector<std::string>{c.explanation} : c.reasons;
+  for (const std::string& r : reasons) s += WrapText(r, "  ", "    ");
   std::snprintf(buf, sizeof buf,
-                "%s (mode %s, evidence %s)\n"
                 "  c0 = %.6g (binding %s), c1 = %.6g (dominant %s), mu_0 = %.6g, mu_2 = %.6g, "
                 "eps = %.6g\n"
                 "  position bound %.6g m; V_T(0) = %.6g; zeta_min on the set %.6g m/s^2\n"
                 "  delta_d = %.6g (%s), delta_tau = %.6g (%s), mu_1 = %.6g (%s)\n"
                 "  beta_1 = %.6g, beta_2 = %.6g, psi_max = %.6g, y_max = %.6g (%s)\n",
-                verdict.c_str(), std::string(ToString(c.mode)).c_str(),
-                std::string(ToString(c.evidence)).c_str(), c.theorem.c0,
-                c.theorem.binding_condition.c_str(), c.theorem.c1,
+                c.theorem.c0, c.theorem.binding_condition.c_str(), c.theorem.c1,
                 c.theorem.dominant_c1_term.c_str(), c.theorem.mu_0, c.constants.mu_2,
                 c.constants.eps, c.theorem.position_bound, c.V_T0, c.theorem.zeta_min,
                 c.bounds.delta_d.value, c.bounds.delta_d.evidence.c_str(),
@@ -299,9 +304,8 @@ std::string VerdictSummary(const Certificate& c) {
                 c.bounds.mu_1.value, c.bounds.mu_1.evidence.c_str(), c.constants.beta_1,
                 c.constants.beta_2, c.constants.psi_max, c.constants.y_max,
                 c.suprema.beta_1.evidence.c_str());
-  std::string s = buf;
+  s += buf;
   s += "  claim: " + c.statement + "\n";
-  s += "  " + c.explanation + "\n";
   std::snprintf(buf, sizeof buf, "  refutation: %zu runs, max V_T = %.6g, %zu violations%s\n",
                 c.runs.size(), c.max_V_T, c.violations.size(),
                 c.theorem.all_hold ? "" : " (not checked: not certified)");
@@ -313,7 +317,8 @@ std::string VerdictSummary(const Certificate& c) {
     s += buf;
   }
   for (const std::string& v : c.violations) s += "  !!! VIOLATION: " + v + "\n";
-  return s;
+  // No line wider than the terminal's 100 columns: each long one continues, indented, below.
+  return WrapLines(s);
 }
 
 namespace {

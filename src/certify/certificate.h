@@ -57,6 +57,10 @@ struct Certificate {
   std::vector<std::string> violations;
   std::vector<std::string> notes;
   std::string explanation;         ///< Plain words: why, and what would change it.
+  /// The explanation as its separate reasons, the most important first (for a failure: the
+  /// first failing condition and its margin); `explanation` is them joined by spaces. The
+  /// terminal prints one per line.
+  std::vector<std::string> reasons;
   /// The set the claim is about (at the certificate's mu_2).
   CertifiedRegion region;
   /// Relative safety margin applied to the sampled suprema before the algebra (set-sampled

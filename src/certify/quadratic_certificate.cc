@@ -11,6 +11,7 @@
 #include "certify/json_support.h"
 #include "certify/quadratic.h"
 #include "certify/suprema.h"
+#include "common/text.h"
 #include "sim/closed_loop.h"
 
 namespace quadtune::certify {
@@ -547,7 +548,8 @@ std::string QuadraticSummary(const QuadraticCertificate& c) {
   if (!c.explanation.empty()) s += "  " + c.explanation + "\n";
   for (const std::string& u : c.uncovered) s += "  not covered: " + u + "\n";
   for (const std::string& v : c.violations) s += "  !!! VIOLATION: " + v + "\n";
-  return s;
+  // No line wider than the terminal's 100 columns: each long one continues, indented, below.
+  return WrapLines(s);
 }
 
 namespace {

@@ -97,26 +97,28 @@ Attempt AttemptAt(const VerifyInput& in, const ClassBounds& bounds, const Theore
   return a;
 }
 
-std::string FailureText(const Certificate& c, const Condition& f) {
+/// Why the first failing condition fails and what would change it, one reason per entry, the
+/// condition and its margin first (the explanation is them joined by spaces).
+std::vector<std::string> FailureReasons(const Certificate& c, const Condition& f) {
   const TheoremConstants& k = c.constants;
   const double kfac = c.mode == Mode::kStrict ? 2.0 : 1.0;
   const char* mu0def = c.mode == Mode::kStrict ? "c1/(2 c0)" : "c1/c0";
-  std::string s = "first failing condition: " + f.name + Fmt(" (margin %.6g). ", f.margin);
+  std::vector<std::string> out = {"first failing condition: " + f.name + Fmt(" (margin %.6g).", f.margin)};
   const double c1_0 = (k.delta_d * k.delta_d + k.delta_tau * k.delta_tau +
                        c.gains.eps2 * c.gains.eps2) / 2.0;
   const double c0_fixed = FixedC0(c.gains);
   if (f.name == "K1_star" || f.name == "K2_star" || f.name == "L1_star" || f.name == "L2_star") {
-    s += "Every entry of " + f.name.substr(0, 2) + " must exceed 1/2; raise it.";
+    out.push_back("Every entry of " + f.name.substr(0, 2) + " must exceed 1/2; raise it.");
   } else if (f.name == "K3") {
-    s += "Every entry of K3 must be positive.";
+    out.push_back("Every entry of K3 must be positive.");
   } else if (f.name == "zeta_positive_on_set") {
-    s += Fmt("zeta = eps_1 reaches 0 on {V_T <= mu_2} for every mu_2 >= %.6g (at zero error "
-             "zeta >= %.6g m/s^2, and it falls by sqrt(2 mu_2) sqrt(1 + (k13 + gp3)^2) + gp3^2 R_z), "
-             "so the desired tilt reaches 90 degrees and Psi, Y are unbounded: no finite "
-             "certificate there. ",
-             c.mu2_tilt_ceiling, k.zeta_ref_min);
-    s += Fmt("A certificate needs mu_2 >= V_T(0) = %.6g and mu_2 > mu_0 >= %.6g", c.V_T0,
-             c.mu0_lower_bound);
+    out.push_back(Fmt("zeta = eps_1 reaches 0 on {V_T <= mu_2} for every mu_2 >= %.6g (at zero error "
+                      "zeta >= %.6g m/s^2, and it falls by sqrt(2 mu_2) sqrt(1 + (k13 + gp3)^2) + gp3^2 R_z), "
+                      "so the desired tilt reaches 90 degrees and Psi, Y are unbounded: no finite "
+                      "certificate there.",
+                      c.mu2_tilt_ceiling, k.zeta_ref_min));
+    std::string s = Fmt("A certificate needs mu_2 >= V_T(0) = %.6g and mu_2 > mu_0 >= %.6g", c.V_T0,
+                        c.mu0_lower_bound);
     const double dt2 = k.delta_tau * k.delta_tau / 2.0, dd2 = k.delta_d * k.delta_d / 2.0;
     if (dt2 >= dd2 && dt2 > 0.0) {
       s += Fmt(" (delta_tau = %.6g rad/s^3 alone makes c1 >= %.6g; with c0 <= %.6g", k.delta_tau,
@@ -126,31 +128,40 @@ std::string FailureText(const Certificate& c, const Condition& f) {
     }
     s += std::string(", mu_0 = ") + mu0def + Fmt(" >= %.6g)", c1_0 / (kfac * c0_fixed));
     if (c.mu0_lower_bound >= c.mu2_tilt_ceiling) {
-      s += ": no mu_2 keeps the tilt below 90 degrees. ";
+      s += ": no mu_2 keeps the tilt below 90 degrees.";
     } else {
-      s += Fmt(": V_T(0) = %.6g is above the ceiling %.6g. ", c.V_T0, c.mu2_tilt_ceiling);
+      s += Fmt(": V_T(0) = %.6g is above the ceiling %.6g.", c.V_T0, c.mu2_tilt_ceiling);
     }
-    s += "What would change it: smaller disturbance rates (delta_d, delta_tau), larger c0 "
-         "(K, L gains), a smaller initial error, or a reference with less vertical acceleration.";
+    out.push_back(s);
+    out.push_back("What would change it: smaller disturbance rates (delta_d, delta_tau), larger c0 "
+                  "(K, L gains), a smaller initial error, or a reference with less vertical acceleration.");
   } else if (f.name == "Gamma1_star") {
-    s += Fmt("Gamma1^-1 = %.6g must exceed beta_1^2/(2 eps) + Psi_max/2 = %.6g + %.6g; shorten "
-             "the Gamma1 filter time constants or reduce Psi_max (zeta^2 (1 + thetabar^2)).",
-             c.gains.Gamma1.cwiseInverse().minCoeff(), k.beta_1 * k.beta_1 / (2.0 * k.eps),
-             k.psi_max / 2.0);
+    out.push_back(Fmt("Gamma1^-1 = %.6g must exceed beta_1^2/(2 eps) + Psi_max/2 = %.6g + %.6g; shorten "
+                      "the Gamma1 filter time constants or reduce Psi_max (zeta^2 (1 + thetabar^2)).",
+                      c.gains.Gamma1.cwiseInverse().minCoeff(), k.beta_1 * k.beta_1 / (2.0 * k.eps),
+                      k.psi_max / 2.0));
   } else if (f.name == "Gamma2_star") {
     const double y2 = c.mode == Mode::kStrict ? k.y_max * k.y_max : 1.0;
-    s += Fmt("Gamma2^-1 = %.6g must exceed beta_2^2/(2 eps) + y/2 = %.6g + %.6g; beta_2 grows "
-             "like |w_1|/Gamma1^2, so Gamma2 must be far shorter than Gamma1.",
-             c.gains.Gamma2.cwiseInverse().minCoeff(), k.beta_2 * k.beta_2 / (2.0 * k.eps),
-             y2 / 2.0);
+    out.push_back(Fmt("Gamma2^-1 = %.6g must exceed beta_2^2/(2 eps) + y/2 = %.6g + %.6g; beta_2 grows "
+                      "like |w_1|/Gamma1^2, so Gamma2 must be far shorter than Gamma1.",
+                      c.gains.Gamma2.cwiseInverse().minCoeff(), k.beta_2 * k.beta_2 / (2.0 * k.eps),
+                      y2 / 2.0));
   } else if (f.name == "mu0_below_mu2") {
-    s += Fmt("mu_0 = %.6g is not below mu_2 = %.6g: c1 = %.6g (dominant term ", c.theorem.mu_0,
-             k.mu_2, c.theorem.c1);
+    std::string s = Fmt("mu_0 = %.6g is not below mu_2 = %.6g: c1 = %.6g (dominant term ", c.theorem.mu_0,
+                        k.mu_2, c.theorem.c1);
     s += c.theorem.dominant_c1_term + Fmt(") is too large for c0 = %.6g (binding ", c.theorem.c0);
     s += c.theorem.binding_condition + "); lower the dominant term or raise the binding eigenvalue.";
+    out.push_back(s);
   } else if (f.name == "VT0_within_mu2") {
-    s += Fmt("V_T(0) = %.6g exceeds mu_2 = %.6g: start closer to the reference.", c.V_T0, k.mu_2);
+    out.push_back(Fmt("V_T(0) = %.6g exceeds mu_2 = %.6g: start closer to the reference.", c.V_T0, k.mu_2));
   }
+  return out;
+}
+
+/// The reasons as one text, as certificate.json's `explanation` has always said them.
+std::string JoinReasons(const std::vector<std::string>& reasons) {
+  std::string s;
+  for (const std::string& r : reasons) s += (s.empty() ? "" : " ") + r;
   return s;
 }
 
@@ -418,35 +429,37 @@ Certificate Verify(const VerifyInput& input) {
   c.strength = StrengthOf(c.verdict, c.evidence, c.mode);
   c.statement = StatementOf(c);
   if (const Condition* f = c.theorem.FirstFailure()) {
-    c.explanation = FailureText(c, *f);
+    c.reasons = FailureReasons(c, *f);
     if (c.has_enclosure) {
       const EnclosureResult& e = c.enclosure;
-      c.explanation +=
-          Fmt(" Interval enclosures at mu_2 = %.6g: beta_1 in [%.6g, %.6g], ", c.constants.mu_2,
+      c.reasons.push_back(
+          Fmt("Interval enclosures at mu_2 = %.6g: beta_1 in [%.6g, %.6g], ", c.constants.mu_2,
               e.beta_1.lower, e.beta_1.upper) +
           Fmt("beta_2 in [%.6g, %.6g], psi_max in [%.6g, ", e.beta_2.lower, e.beta_2.upper,
               e.psi_max.lower) +
           Fmt("%.6g], y_max in [%.6g, %.6g]", e.psi_max.upper, e.y_max.lower, e.y_max.upper) +
           Fmt(" (%.0f boxes, %.0f pruned; ", static_cast<double>(e.boxes),
               static_cast<double>(e.pruned)) +
-          (e.converged ? "gaps within interval_gap)." : "budget spent before the gaps closed).");
+          (e.converged ? "gaps within interval_gap)." : "budget spent before the gaps closed)."));
       if (c.undecided) {
-        c.explanation += " UNDECIDED: the attained (sampled) values would satisfy the conditions; "
-                         "the upper ends do not. Raise certify.interval_boxes or accept the "
-                         "sampled level.";
+        c.reasons.push_back("UNDECIDED: the attained (sampled) values would satisfy the conditions; "
+                            "the upper ends do not. Raise certify.interval_boxes or accept the "
+                            "sampled level.");
       }
     }
   } else {
-    c.explanation =
+    c.reasons.push_back(
         Fmt("every condition holds: mu_2 = %.6g with eps = %.6g, c0 = %.6g, c1 = %.6g, ",
             c.constants.mu_2, c.constants.eps, c.theorem.c0, c.theorem.c1) +
-        Fmt("mu_0 = %.6g, position bound %.6g m", c.theorem.mu_0, c.theorem.position_bound);
+        Fmt("mu_0 = %.6g, position bound %.6g m", c.theorem.mu_0, c.theorem.position_bound));
     if (!c.violations.empty()) {
-      c.explanation += "; BUT it is refuted or unsupported (see refutation.violations): a "
-                       "declared bound below what the scenarios reach, a sampled supremum that "
-                       "has not converged, or a bug in the certificate or the simulation";
+      c.reasons.back() += ";";
+      c.reasons.push_back("BUT it is refuted or unsupported (see refutation.violations): a "
+                          "declared bound below what the scenarios reach, a sampled supremum that "
+                          "has not converged, or a bug in the certificate or the simulation");
     }
   }
+  c.explanation = JoinReasons(c.reasons);
   return c;
 }
 

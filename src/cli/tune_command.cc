@@ -23,6 +23,7 @@
 #include "app/work.h"
 #include "cli/commands.h"
 #include "cluster/cluster.h"
+#include "common/text.h"
 #include "cli/progress.h"
 #include "report/metrics_json.h"
 #include "report/output_dir.h"
@@ -385,9 +386,14 @@ int RunTune(TuneArgs a, Context& ctx) {
     for (const std::string& line : infeasibility) ctx.out << "    " << line << "\n";
   }
   if (cert) {
+    // The verdict on its line, then each reason wrapped on lines of its own (as verify).
     ctx.out << "  certificate (" << certify::ToString(cert->mode) << "): " << cert->verdict
-            << (goal != nullptr && !quadratic_goal ? " (a hard goal)" : "") << "; "
-            << cert->explanation << "\n";
+            << (goal != nullptr && !quadratic_goal ? " (a hard goal)" : "") << "\n";
+    if (cert->reasons.empty()) {
+      ctx.out << WrapText(cert->explanation, "    ", "      ");
+    } else {
+      for (const std::string& r : cert->reasons) ctx.out << WrapText(r, "    ", "      ");
+    }
   }
   if (quadratic) {
     ctx.out << "  quadratic certificate (a hard goal): " << certify::QuadraticSummary(*quadratic);

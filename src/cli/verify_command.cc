@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <optional>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
@@ -11,6 +12,7 @@
 #include "certify/verify.h"
 #include "cli/commands.h"
 #include "cluster/cluster.h"
+#include "common/text.h"
 #include "problem/problem.h"
 #include "report/output_dir.h"
 
@@ -58,13 +60,15 @@ int RunVerifyQuadratic(const VerifyArgs& a, const problem::Problem& p,
   ctx.out << "quadtune verify " << p.name << ": " << certify::QuadraticSummary(cert) << "wrote "
           << dir.File("certificate_quadratic.json") << "\n";
   if (!p.airframe.actuation.ideal()) {
-    ctx.err << "quadtune verify: note: the quadratic certificate is about the paper's plant; "
-               "this problem declares actuation: rotors, which it does not cover "
-               "(docs/actuation.md)\n";
+    ctx.err << WrapText("quadtune verify: note: the quadratic certificate is about the paper's plant; "
+                        "this problem declares actuation: rotors, which it does not cover "
+                        "(docs/actuation.md)",
+                        "", "  ");
   }
   if (!cert.violations.empty()) {
-    ctx.err << "quadtune verify: " << cert.violations.size()
-            << " VIOLATION(S): a run contradicts the proof (see refutation.violations)\n";
+    ctx.err << WrapText("quadtune verify: " + std::to_string(cert.violations.size()) +
+                            " VIOLATION(S): a run contradicts the proof (see refutation.violations)",
+                        "", "  ");
   }
   WriteReportAfterRun(a.out_dir, a.no_report, ctx);
   return cert.verdict == "certified" ? kExitOk : kExitNegative;
@@ -117,16 +121,20 @@ int RunVerify(VerifyArgs a, Context& ctx) {
   dir.Commit();
   ctx.out << "quadtune verify " << p.name << ": " << certify::VerdictSummary(cert) << "wrote "
           << dir.File("certificate.json") << "\n";
+  // Terminal text only (certificate.json keeps every sentence as it was): no line is wider
+  // than 100 columns, each long one continues, indented, on the next.
   if (!p.airframe.actuation.ideal()) {
-    ctx.err << "quadtune verify: note: Theorem 1 is about the paper's plant, which takes (F, tau) "
-               "exactly; this problem declares actuation: rotors (allocation, limits, lag, delay), "
-               "which the certificate does not cover: its runs and its refutation use the ideal "
-               "plant (docs/actuation.md)\n";
+    ctx.err << WrapText("quadtune verify: note: Theorem 1 is about the paper's plant, which takes (F, tau) "
+                        "exactly; this problem declares actuation: rotors (allocation, limits, lag, delay), "
+                        "which the certificate does not cover: its runs and its refutation use the ideal "
+                        "plant (docs/actuation.md)",
+                        "", "  ");
   }
   if (!cert.violations.empty()) {
-    ctx.err << "quadtune verify: " << cert.violations.size()
-            << " VIOLATION(S): the certificate is refuted or its evidence does not support it "
-               "(see refutation.violations)\n";
+    ctx.err << WrapText("quadtune verify: " + std::to_string(cert.violations.size()) +
+                            " VIOLATION(S): the certificate is refuted or its evidence does not support it "
+                            "(see refutation.violations)",
+                        "", "  ");
   }
   WriteReportAfterRun(a.out_dir, a.no_report, ctx);
   return cert.verdict == "certified" ? kExitOk : kExitNegative;

@@ -368,17 +368,71 @@ SimulationKnown ReadSimulation(YamlReader& r, const YAML::Node& n, const std::st
   return known;
 }
 
-/// One sinusoid term: amplitude (or torque_amplitude [N m] / J_axis when `J` is given),
-/// omega [rad/s] or omega_over_pi or frequency_hz, phase [rad] or phase_deg.
-bool ReadTerm(YamlReader& r, const YAML::Node& n, const std::string& path, const double* J,
-              scenario::SinusoidTerm* t, bool with_axis, int* axis) {
-  std::initializer_list<const char*> keys_axis = {"axis",  "amplitude", "torque_amplitude",
-                                                  "omega", "omega_over_pi", "frequency_hz",
-                                                  "phase", "phase_deg"};
-  std::initializer_list<const char*> keys = {"amplitude", "torque_amplitude", "omega",
-                                             "omega_over_pi", "frequency_hz", "phase",
-                                             "phase_deg"};
-  if (!r.ExpectMap(n, path, with_axis ? keys_axis : keys, {})) return false;
+/// Where a sinusoid term (or a disturbance's constant part) is read: it decides the keys and
+/// the unit of its amplitude. A reference's amplitude is in the unit of its channel (m or rad),
+/// a force disturbance's in m/s^2 (`amplitude`); a torque disturbance states its unit in the
+/// key: `amplitude_rad_s2` [rad/s^2], the paper's tau_d, or `amplitude_Nm` [N m], divided by
+/// the airframe's J of the axis at load.
+enum class Block { kReference, kForce, kTorque };
+
+/// A value as the user wrote it, for a message that tells them what to write instead: the
+/// scalar's text, or a list of scalars as a flow list.
+std::string WrittenText(const YAML::Node& n) {
+  if (n.IsScalar()) return n.Scalar();
+  std::string s = "[";
+  for (std::size_t i = 0; n.IsSequence() && i < n.size(); ++i) {
+    s += (i ? ", " : "") + (n[i].IsScalar() ? n[i].Scalar() : std::string("..."));
+  }
+  return s + "]";
+}
+
+/// The part of `path` from its torque_disturbance on (scenarios[0].torque_disturbance.constant
+/// gives torque_disturbance.constant), for messages that say which key family was renamed.
+std::string FromTorqueDisturbance(const std::string& path) {
+  const std::size_t at = path.rfind("torque_disturbance");
+  return at == std::string::npos ? path : path.substr(at);
+}
+
+/// An old spelling inside torque_disturbance (`constant` and `amplitude` [rad/s^2] next to
+/// `torque_amplitude` [N m]: two units under look-alike names), refused with the new spelling
+/// and the value rewritten under `rewrite_key`, the new key of the old one's unit (so the same
+/// number means the same thing).
+void RefuseOldTorqueKey(YamlReader& r, const YAML::Node& n, const std::string& path,
+                        const char* old_key, const char* new_keys, const char* rewrite_key,
+                        bool vector) {
+  double v = 0.0;
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  const bool readable = vector ? r.ReadVector<3>(n, path, old_key, &c) : r.ReadDouble(n, path, old_key, &v);
+  std::string message = FromTorqueDisturbance(path) + "." + old_key + " is now " + new_keys;
+  if (readable) message += std::string(": write ") + rewrite_key + ": " + WrittenText(n[old_key]);
+  r.Error(n[old_key], path + "." + old_key, message);
+}
+
+/// One sinusoid term: its amplitude (see Block), omega [rad/s] or omega_over_pi or
+/// frequency_hz, phase [rad] or phase_deg; `axis` for a disturbance's term. `J` is the
+/// airframe's inertia (torque terms only: amplitude_Nm / J[axis]).
+bool ReadTerm(YamlReader& r, const YAML::Node& n, const std::string& path, Block block,
+              const double* J, scenario::SinusoidTerm* t, int* axis) {
+  const bool with_axis = block != Block::kReference;
+  bool mapped = false;
+  switch (block) {
+    case Block::kReference:
+      mapped = r.ExpectMap(n, path, {"amplitude", "omega", "omega_over_pi", "frequency_hz", "phase", "phase_deg"},
+                           {});
+      break;
+    case Block::kForce:
+      mapped = r.ExpectMap(n, path,
+                           {"axis", "amplitude", "omega", "omega_over_pi", "frequency_hz", "phase", "phase_deg"},
+                           {}, {"torque_amplitude", "amplitude_Nm", "amplitude_rad_s2"});
+      break;
+    case Block::kTorque:
+      mapped = r.ExpectMap(n, path,
+                           {"axis", "amplitude_rad_s2", "amplitude_Nm", "omega", "omega_over_pi", "frequency_hz",
+                            "phase", "phase_deg"},
+                           {}, {"amplitude", "torque_amplitude"});
+      break;
+  }
+  if (!mapped) return false;
   bool ok = true;
   if (with_axis) {
     std::string a;
@@ -392,20 +446,57 @@ bool ReadTerm(YamlReader& r, const YAML::Node& n, const std::string& path, const
       ok = false;
     }
   }
-  const int n_amp = r.Has(n, "amplitude") + r.Has(n, "torque_amplitude");
-  if (n_amp != 1) {
-    r.Error(n, path, J ? "expected exactly one of amplitude [rad/s^2], torque_amplitude [N m]"
-                       : "expected amplitude");
-    ok = false;
-  } else if (r.Has(n, "torque_amplitude")) {
-    if (J == nullptr) {
-      r.Error(n["torque_amplitude"], path + ".torque_amplitude",
-              "torque_amplitude is only valid in torque_disturbance");
+  if (block == Block::kForce) {
+    bool torque_key = false;
+    for (const char* key : {"torque_amplitude", "amplitude_Nm", "amplitude_rad_s2"}) {
+      if (!r.Has(n, key)) continue;
+      r.Error(n[key], path + "." + key,
+              std::string(key) + " is only valid in torque_disturbance; a force_disturbance amplitude is an "
+                                 "acceleration in m/s^2: amplitude");
+      torque_key = true;
+    }
+    if (torque_key) {
+      ok = false;
+    } else if (!r.Has(n, "amplitude")) {
+      r.Error(n, path, "expected amplitude [m/s^2]");
       ok = false;
     } else {
-      double tau = 0.0;
-      if (r.ReadDouble(n, path, "torque_amplitude", &tau) && ok) t->amplitude = tau / J[*axis];
+      ok = r.ReadDouble(n, path, "amplitude", &t->amplitude) && ok;
     }
+  } else if (block == Block::kTorque) {
+    const bool old_rad = r.Has(n, "amplitude"), old_nm = r.Has(n, "torque_amplitude");
+    if (old_rad) {
+      RefuseOldTorqueKey(r, n, path, "amplitude",
+                         "amplitude_rad_s2 (rad/s^2) or amplitude_Nm (N m, divided by the axis inertia)",
+                         "amplitude_rad_s2", false);
+    }
+    if (old_nm) {
+      RefuseOldTorqueKey(r, n, path, "torque_amplitude", "amplitude_Nm (N m, divided by the axis inertia)",
+                         "amplitude_Nm", false);
+    }
+    const bool has_rad = r.Has(n, "amplitude_rad_s2"), has_nm = r.Has(n, "amplitude_Nm");
+    if (old_rad || old_nm) {
+      ok = false;
+    } else if (has_rad && has_nm) {
+      r.Error(n["amplitude_Nm"], path + ".amplitude_Nm",
+              "give amplitude_rad_s2 (rad/s^2) or amplitude_Nm (N m), not both");
+      ok = false;
+    } else if (has_nm) {
+      double tau = 0.0;
+      if (r.ReadDouble(n, path, "amplitude_Nm", &tau) && ok) {
+        t->amplitude = tau / J[*axis];
+      } else {
+        ok = false;
+      }
+    } else if (has_rad) {
+      ok = r.ReadDouble(n, path, "amplitude_rad_s2", &t->amplitude) && ok;
+    } else {
+      r.Error(n, path, "expected exactly one of amplitude_rad_s2 [rad/s^2], amplitude_Nm [N m]");
+      ok = false;
+    }
+  } else if (!r.Has(n, "amplitude")) {
+    r.Error(n, path, "expected amplitude");
+    ok = false;
   } else {
     ok = r.ReadDouble(n, path, "amplitude", &t->amplitude) && ok;
   }
@@ -446,7 +537,7 @@ void ReadSignal(YamlReader& r, const YAML::Node& n, const std::string& path,
   }
   for (std::size_t i = 0; i < terms.size(); ++i) {
     scenario::SinusoidTerm t;
-    if (ReadTerm(r, terms[i], Index(path + ".terms", i), nullptr, &t, false, nullptr)) {
+    if (ReadTerm(r, terms[i], Index(path + ".terms", i), Block::kReference, nullptr, &t, nullptr)) {
       s->terms.push_back(t);
     }
   }
@@ -523,26 +614,60 @@ void ReadReference(YamlReader& r, const YAML::Node& n, const std::string& path,
   }
 }
 
+/// A disturbance: `force_disturbance` (J == nullptr), d of (1) in m/s^2 (`constant`,
+/// `amplitude`), or `torque_disturbance`, tau_d of (2) in rad/s^2 with the unit in each key:
+/// `constant_rad_s2` or `constant_Nm` [N m, divided by J of each axis], and a term's
+/// `amplitude_rad_s2` or `amplitude_Nm`. Steps' `value` is in the block's acceleration unit.
 void ReadDisturbance(YamlReader& r, const YAML::Node& n, const std::string& path, const double* J,
                      scenario::Disturbance* d) {
   if (n.IsNull()) {
     r.Error(n, path, "expected a mapping ({} for none)");
     return;
   }
-  if (!r.ExpectMap(n, path, {"constant", "sinusoids", "steps"}, {})) return;
-  Eigen::Vector3d c = Eigen::Vector3d::Zero();
-  if (r.ReadVector<3>(n, path, "constant", &c)) {
-    for (int i = 0; i < 3; ++i) d->axes[i].offset = c[i];
+  const bool torque = J != nullptr;
+  const Block block = torque ? Block::kTorque : Block::kForce;
+  if (torque) {
+    if (!r.ExpectMap(n, path, {"constant_rad_s2", "constant_Nm", "sinusoids", "steps"}, {}, {"constant"})) return;
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    if (r.Has(n, "constant")) {
+      RefuseOldTorqueKey(r, n, path, "constant",
+                         "constant_rad_s2 (rad/s^2) or constant_Nm (N m, divided by the axis inertia)",
+                         "constant_rad_s2", true);
+    } else if (r.Has(n, "constant_rad_s2") && r.Has(n, "constant_Nm")) {
+      r.Error(n["constant_Nm"], path + ".constant_Nm",
+              "give constant_rad_s2 (rad/s^2) or constant_Nm (N m), not both");
+    } else if (r.Has(n, "constant_Nm")) {
+      if (r.ReadVector<3>(n, path, "constant_Nm", &c)) {
+        for (int i = 0; i < 3; ++i) d->axes[i].offset = c[i] / J[i];
+      }
+    } else if (r.ReadVector<3>(n, path, "constant_rad_s2", &c)) {
+      for (int i = 0; i < 3; ++i) d->axes[i].offset = c[i];
+    }
+  } else {
+    if (!r.ExpectMap(n, path, {"constant", "sinusoids", "steps"}, {}, {"constant_rad_s2", "constant_Nm"})) return;
+    for (const char* key : {"constant_rad_s2", "constant_Nm"}) {
+      if (r.Has(n, key)) {
+        r.Error(n[key], path + "." + key,
+                std::string(key) + " is only valid in torque_disturbance; force_disturbance's constant is an "
+                                   "acceleration in m/s^2: constant");
+      }
+    }
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    if (r.ReadVector<3>(n, path, "constant", &c)) {
+      for (int i = 0; i < 3; ++i) d->axes[i].offset = c[i];
+    }
   }
   if (r.Has(n, "sinusoids")) {
     const YAML::Node list = n["sinusoids"];
     if (!list.IsSequence()) {
-      r.Error(list, path + ".sinusoids", "expected a list of {axis, amplitude, omega, phase}");
+      r.Error(list, path + ".sinusoids",
+              torque ? "expected a list of {axis, amplitude_rad_s2 or amplitude_Nm, omega, phase}"
+                     : "expected a list of {axis, amplitude, omega, phase}");
     } else {
       for (std::size_t i = 0; i < list.size(); ++i) {
         scenario::SinusoidTerm t;
         int axis = 0;
-        if (ReadTerm(r, list[i], Index(path + ".sinusoids", i), J, &t, true, &axis)) {
+        if (ReadTerm(r, list[i], Index(path + ".sinusoids", i), block, J, &t, &axis)) {
           d->axes[axis].terms.push_back(t);
         }
       }

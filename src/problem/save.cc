@@ -141,16 +141,22 @@ void WriteSignal(std::ostream& o, const char* name, const scenario::SinusoidSign
   o << "]\n";
 }
 
-void WriteDisturbance(std::ostream& o, const char* name, const scenario::Disturbance& d) {
+/// A disturbance as the loader stores it: force_disturbance in m/s^2 (`constant`, `amplitude`),
+/// torque_disturbance in rad/s^2 with the unit in the key (`constant_rad_s2`,
+/// `amplitude_rad_s2`): what the loader keeps of an `_Nm` value is already divided by J, so
+/// rad/s^2 is the spelling that reads back bit for bit.
+void WriteDisturbance(std::ostream& o, const char* name, const scenario::Disturbance& d, bool torque) {
+  const char* constant = torque ? "constant_rad_s2" : "constant";
+  const char* amplitude = torque ? "amplitude_rad_s2" : "amplitude";
   o << "    " << name << ":\n";
-  o << "      constant: " << Vec(Eigen::Vector3d(d.axes[0].offset, d.axes[1].offset,
-                                                   d.axes[2].offset))
+  o << "      " << constant << ": "
+    << Vec(Eigen::Vector3d(d.axes[0].offset, d.axes[1].offset, d.axes[2].offset))
     << "\n      sinusoids: [";
   bool first = true;
   for (int i = 0; i < 3; ++i) {
     for (const auto& t : d.axes[i].terms) {
       o << (first ? "" : ", ") << "{axis: " << static_cast<char>('x' + i)
-        << ", amplitude: " << Num(t.amplitude) << ", omega: " << Num(t.omega)
+        << ", " << amplitude << ": " << Num(t.amplitude) << ", omega: " << Num(t.omega)
         << ", phase: " << Num(t.phase) << "}";
       first = false;
     }
@@ -248,8 +254,8 @@ std::string SaveProblemString(const Problem& p) {
     o << "    initial_state:\n      p: " << Vec(sc.initial.p) << "\n      p_dot: "
       << Vec(sc.initial.p_dot) << "\n      q: " << Vec(sc.initial.q) << "\n      q_dot: "
       << Vec(sc.initial.q_dot) << "\n";
-    WriteDisturbance(o, "force_disturbance", sc.d);
-    WriteDisturbance(o, "torque_disturbance", sc.tau_d);
+    WriteDisturbance(o, "force_disturbance", sc.d, false);
+    WriteDisturbance(o, "torque_disturbance", sc.tau_d, true);
     o << "    noise: {" << NoiseLevel(sc.noise.q_variance, "q_std_deg", "q_variance_rad2") << ", "
       << NoiseLevel(sc.noise.q_dot_variance, "q_dot_std_deg_s", "q_dot_variance_rad2_s2") << ", seed: " << sc.noise.seed
       << "}\n";

@@ -87,7 +87,8 @@ void YamlReader::AddLocated(const std::vector<ValidationError>& errors) {
 
 bool YamlReader::ExpectMap(const YAML::Node& node, const std::string& path,
                            std::initializer_list<const char*> allowed,
-                           std::initializer_list<const char*> required) {
+                           std::initializer_list<const char*> required,
+                           std::initializer_list<const char*> retired) {
   if (!node.IsMap()) {
     Error(node, path.empty() ? "(top level)" : path,
           node.IsNull() ? "expected a mapping of keys, got nothing"
@@ -104,8 +105,9 @@ bool YamlReader::ExpectMap(const YAML::Node& node, const std::string& path,
       continue;
     }
     Remember(key_path, it->second.IsNull() ? it->first : it->second);
-    const bool known = std::any_of(allowed.begin(), allowed.end(),
-                                   [&](const char* a) { return key == a; });
+    const auto is_key = [&](const char* a) { return key == a; };
+    const bool known = std::any_of(allowed.begin(), allowed.end(), is_key) ||
+                       std::any_of(retired.begin(), retired.end(), is_key);
     if (!known) {
       std::string best;
       int best_d = 3;

@@ -51,10 +51,13 @@ class YamlReader {
   void AddLocated(const std::vector<ValidationError>& errors);
 
   /// `node` must be a map whose keys are all in `allowed` (no duplicates) and that has every
-  /// key of `required`. Returns false when it is not a map.
+  /// key of `required`. Returns false when it is not a map. A key of `retired` (an old spelling
+  /// that the caller refuses with its own message, naming the new one) is not reported here as
+  /// unknown, and is neither suggested nor listed among the valid keys.
   bool ExpectMap(const YAML::Node& node, const std::string& path,
                  std::initializer_list<const char*> allowed,
-                 std::initializer_list<const char*> required);
+                 std::initializer_list<const char*> required,
+                 std::initializer_list<const char*> retired = {});
 
   bool Has(const YAML::Node& map, const char* key) const;
   bool ReadDouble(const YAML::Node& map, const std::string& path, const char* key, double* out);

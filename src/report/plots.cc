@@ -272,13 +272,24 @@ std::string GnuplotScript(const FigureSpec& f, const std::string& output) {
       else if (!keyed.count(sr.title)) later_keys = true;
     }
   }
+  // The grid's key rows: as many entries side by side as fit the width of a panel (gnuplot
+  // lays a key out within its panel; an entry is about 6 px per character of font 10 plus the
+  // sample line), and as many rows as they need.
+  std::size_t longest = 0;
+  for (const std::string& t : keyed) longest = std::max(longest, t.size());
+  const int key_entries = static_cast<int>(keyed.size());
+  const double panel_width = (f.width - 95.0 * f.cols) / std::max(1, f.cols);
+  const int fit = static_cast<int>(panel_width / (6.0 * static_cast<double>(longest) + 70.0));
+  const int key_cols = std::clamp(fit, 1, std::max(1, key_entries));
+  const int key_rows = key_entries == 0 ? 0 : (key_entries + key_cols - 1) / key_cols;
   if (grid) {
     // Margins in pixels of the viewBox, so that tick labels, axis labels, panel titles and the
     // key row never overlap whatever the grid.
     const double w = f.width, h = f.height;
     const double right = later_keys ? 150.0 : 20.0;
+    const double top = 44.0 + 18.0 * key_rows;
     s << "set multiplot layout " << f.rows << "," << f.cols << " margins " << Number(75.0 / w)
-      << "," << Number(1.0 - right / w) << "," << Number(48.0 / h) << "," << Number(1.0 - 64.0 / h)
+      << "," << Number(1.0 - right / w) << "," << Number(48.0 / h) << "," << Number(1.0 - top / h)
       << " spacing " << Number((95.0 + (later_keys ? right : 0.0)) / w) << "," << Number(88.0 / h) << "\n";
   }
   block = 0;
@@ -288,7 +299,7 @@ std::string GnuplotScript(const FigureSpec& f, const std::string& output) {
       s << "set key outside right top vertical Left reverse\n";
     } else if (pi == 0) {
       s << "set key at screen 0.5, screen " << Number(1.0 - 4.0 / f.height)
-        << " center top horizontal maxrows 1\n";
+        << " center top vertical maxrows " << std::max(1, key_rows) << "\n";
     } else {
       const bool own = std::any_of(p.series.begin(), p.series.end(), [&](const Series& sr) {
         return !sr.title.empty() && !keyed.count(sr.title);

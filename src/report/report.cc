@@ -23,6 +23,7 @@
 #include "report/plots.h"
 #include "report/report_internal.h"
 #include "report/step_response.h"
+#include "cost/frequency_response.h"
 #include "report/run_data.h"
 
 namespace quadtune::report {
@@ -2714,6 +2715,78 @@ struct Builder {
     if (auto fig = Render(f)) s.AddFigure(*fig);
   }
 
+  /// How the closed loop rejects a sinusoidal disturbance, frequency by frequency
+  /// (cost/frequency_response.h): the observers' residuals and the tracking errors per unit
+  /// disturbance, measured on the problem's loop about hover, with the closed forms.
+  void DisturbanceRejection() {
+    if (!p || reproduce_run || !ctx.simulate_traces || p->controller.type != "dob_dsc") return;
+    const std::vector<double> grid = cost::DefaultFrequencyGrid(p->controller.dob_dsc);
+    const std::vector<cost::FrequencyPoint> pts = cost::DisturbanceFrequencyResponse(p->airframe, p->controller, p->simulation, grid);
+    Panel obs{"observer residuals |d - d\u0302| / |d|, |τ_d - τ\u0302_d| / |τ_d|", "ω [rad/s]", "residual / disturbance", {}, false, true, true, {}, {}};
+    Panel err{"tracking error per unit disturbance", "ω [rad/s]", "error / disturbance [m/(m/s^2), rad/(rad/s^2)]", {}, false, true, true, {}, {}};
+    struct Channel {
+      const char* name;
+      cost::ChannelResponse cost::FrequencyPoint::*member;
+      int style;
+    };
+    const Channel channels[] = {{"x (force)", &cost::FrequencyPoint::force_x, 0},
+                                {"z (force)", &cost::FrequencyPoint::force_z, 1},
+                                {"roll (torque)", &cost::FrequencyPoint::torque_roll, 2}};
+    std::vector<std::string> failed;
+    bool saturated = false;
+    for (const auto& pt : pts) {
+      if (!pt.measured()) failed.push_back(Fmt(pt.w, 3) + " rad/s (" + pt.failure + ")");
+      saturated = saturated || pt.saturated;
+    }
+    for (const Channel& c : channels) {
+      Series model{c.name + std::string(" closed form"), {}, {}, SeriesKind::kThinLine, c.style, {}};
+      Series measured{c.name + std::string(" measured"), {}, {}, SeriesKind::kPoints, c.style, {}};
+      Series e_measured{c.name + std::string(" measured"), {}, {}, SeriesKind::kPoints, c.style, {}};
+      Series e_model{c.name + std::string(" closed form"), {}, {}, SeriesKind::kThinLine, c.style, {}};
+      for (const auto& pt : pts) {
+        const cost::ChannelResponse& r = pt.*(c.member);
+        if (std::isfinite(r.model) && r.model > 0.0) {
+          model.x.push_back(pt.w);
+          model.y.push_back(r.model);
+        }
+        if (r.observer && *r.observer > 0.0) {
+          measured.x.push_back(pt.w);
+          measured.y.push_back(*r.observer);
+        }
+        if (r.error && *r.error > 0.0) {
+          e_measured.x.push_back(pt.w);
+          e_measured.y.push_back(*r.error);
+        }
+        if (r.error_model && *r.error_model > 0.0) {
+          e_model.x.push_back(pt.w);
+          e_model.y.push_back(*r.error_model);
+        }
+      }
+      for (Series* sr : {&model, &measured}) {
+        if (!sr->x.empty()) obs.series.push_back(*sr);
+      }
+      for (Series* sr : {&e_model, &e_measured}) {
+        if (!sr->x.empty()) err.series.push_back(*sr);
+      }
+    }
+    if (obs.series.empty() && err.series.empty()) {
+      if (!failed.empty()) notes.push_back("no disturbance-rejection figure: no frequency could be measured: " + Join(failed, "; "));
+      return;
+    }
+    Section s{"disturbance-rejection", "Disturbance rejection (frequency response)", {}};
+    FigureSpec f{"disturbance_rejection", "Disturbance rejection", "", 1, 2, 1000, 540, {obs, err}};
+    f.caption = "From rest at a hover setpoint, the closed loop of this problem (its plant, law, loop type and integrator) "
+                "flies a small sinusoidal force disturbance on x and z and a roll torque disturbance at each frequency ω; "
+                "after the transient, the steady amplitude of each response is fitted and divided by the disturbance's. "
+                "Left: what the observers leave (1: nothing removed; below 1 at low frequency: the observer cancels slow "
+                "disturbances). Right: the position error (force) and the roll error (torque). Lines: the closed forms "
+                "of the linearised loop (exact on z, the attitude coupling dropped on x and roll). Markers: measured." +
+                std::string(saturated ? " At some frequency the command saturated a rotor even at a tenth of the amplitude: those points are not linear." : "") +
+                (failed.empty() ? std::string() : " Not measured: " + Join(failed, "; ") + ".");
+    AddFigure(s, f);
+    doc.sections.push_back(std::move(s));
+  }
+
   void Figures() {
     if (run.traces.empty()) return;
     Section s{"figures", "Time responses (as the paper's Figures 2-6)", {}};
@@ -2790,6 +2863,7 @@ struct Builder {
     CertifyMapSection();
     AssuranceSection();
     Figures();
+    DisturbanceRejection();
     Notes();
     json["schema_version"] = 1;
     json["problem"] = ProblemName();

@@ -86,9 +86,9 @@ const char* kCircleScenario = R"(  - name: circle
       steps:
         - {time: 0.7, rise_time: 0.1, value: [0.5, -0.3, 0]}
     torque_disturbance:
-      constant: [0.3, -0.2, 0]
+      constant_rad_s2: [0.3, -0.2, 0]
       sinusoids:
-        - {axis: x, amplitude: 0.5, omega: 7}
+        - {axis: x, amplitude_rad_s2: 0.5, omega: 7}
     noise: {q_variance_rad2: 1.0e-6, q_dot_variance_rad2_s2: 1.0e-5, seed: 11}
 )";
 

@@ -98,6 +98,26 @@ TEST(Init, TheNumbersAskedForAreTheNumbersWritten) {
   EXPECT_TRUE(found);
 }
 
+TEST(Init, DisturbanceTorquesAreWrittenInNewtonMetresAndLoadDividedByTheInertia) {
+  // torque_disturbance states its unit in its keys: init writes the centre-of-mass offset (1.2%
+  // of the arm) and the propeller imbalance (70% of its moment) as torques.
+  const InitSpec s = Spec();
+  const InitResult r = InitProblem(s);
+  EXPECT_NE(r.yaml.find("      constant_Nm: ["), std::string::npos) << r.yaml;
+  EXPECT_NE(r.yaml.find("        - {axis: x, amplitude_Nm: "), std::string::npos) << r.yaml;
+  EXPECT_EQ(r.yaml.find("torque_amplitude"), std::string::npos) << r.yaml;
+  const problem::Problem p = problem::LoadProblemString(r.yaml, "init.yaml");
+  const double com_torque = s.mass * p.airframe.g * 0.012 * s.arm_length;  // N m
+  for (const scenario::Scenario& sc : p.scenarios) {
+    const Eigen::Vector3d& J = p.airframe.J;
+    EXPECT_NEAR(sc.tau_d.axes[0].offset * J[0], com_torque, kWritten * com_torque);
+    EXPECT_NEAR(sc.tau_d.axes[1].offset * J[1], -com_torque, kWritten * com_torque);
+    EXPECT_EQ(sc.tau_d.axes[2].offset, 0.0);
+    ASSERT_EQ(sc.tau_d.axes[0].terms.size(), 1u);
+    EXPECT_NEAR(sc.tau_d.axes[0].terms[0].amplitude * J[0], 0.7 * com_torque, kWritten * com_torque);
+  }
+}
+
 TEST(Init, AHandOverStartsOnThePathWithTheAttitudeItsThrustNeeds) {
   for (const char* mission : {"circle", "figure8"}) {
     InitSpec s = Spec();

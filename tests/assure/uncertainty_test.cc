@@ -301,9 +301,9 @@ scenarios:
         - {time: 0.8, rise_time: 0.1, value: [0.5, 0, 0]}
         - {time: 1.2, rise_time: 0, value: [0, 0.4, 0]}
     torque_disturbance:
-      constant: [0.5, -0.5, 0.1]
+      constant_rad_s2: [0.5, -0.5, 0.1]
       sinusoids:
-        - {axis: y, amplitude: 0.2, omega: 6, phase: 0.5}
+        - {axis: y, amplitude_rad_s2: 0.2, omega: 6, phase: 0.5}
       steps:
         - {time: 0.3, rise_time: 0.05, value: [0, 0, 0.2]}
   - name: calm

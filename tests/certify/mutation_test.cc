@@ -347,8 +347,8 @@ TEST(CertifierMutation, ADeclaredBoundWithAJumpStepIsRefuted) {
   // A jump has no finite derivative: no declared delta_tau can be true for it.
   std::string t = ShortHoverText();
   ReplaceOnce(&t, "  seed: 1\n", "  seed: 1\n  declared: {delta_tau: 10}\n");
-  ReplaceOnce(&t, "        - {axis: x, amplitude: 0.01, omega: 0.2}\n",
-              "        - {axis: x, amplitude: 0.01, omega: 0.2}\n"
+  ReplaceOnce(&t, "        - {axis: x, amplitude_rad_s2: 0.01, omega: 0.2}\n",
+              "        - {axis: x, amplitude_rad_s2: 0.01, omega: 0.2}\n"
               "      steps:\n        - {time: 0.004, rise_time: 0, value: [0, 0, 0.001]}\n");
   const Certificate c = Verify(InputFrom(t));
   EXPECT_TRUE(std::isinf(c.bounds.delta_tau.sampled_value));

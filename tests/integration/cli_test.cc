@@ -533,14 +533,18 @@ TEST_F(CliSimulate, WritesMetricsTraceAndTheResolvedProblem) {
   // report comes last (report.html, report.md with its figures, report.json).
   std::vector<std::string> files = work_.Entries({"short.yaml", "out"});
   std::sort(files.begin(), files.end());
-  EXPECT_EQ(files, (std::vector<std::string>{
-                       "out/figures", "out/figures/attitude.svg", "out/figures/attitude_error.svg",
-                       "out/figures/inputs.svg", "out/figures/observer_errors.svg",
-                       "out/figures/position_error.svg", "out/figures/rotor_speeds.svg",
-                       "out/figures/trajectory.svg", "out/figures/velocities.svg",
-                       "out/metrics.json", "out/problem.yaml", "out/report.html",
-                       "out/report.json", "out/report.md", "out/trace.csv",
-                       "out/trace_noise.csv"}));
+  // The figures: the first screen's response, the disturbance rejection, and the
+  // time-response set of each scenario (the second's ids end in _noise).
+  std::vector<std::string> expected = {"out/figures", "out/figures/disturbance_rejection.svg", "out/figures/response.svg",
+                                       "out/metrics.json", "out/problem.yaml", "out/report.html", "out/report.json",
+                                       "out/report.md", "out/trace.csv", "out/trace_noise.csv"};
+  for (const char* f : {"attitude", "attitude_error", "inputs", "observer_errors", "position_error", "rotor_speeds",
+                        "trajectory", "velocities"}) {
+    expected.push_back("out/figures/" + std::string(f) + ".svg");
+    expected.push_back("out/figures/" + std::string(f) + "_noise.svg");
+  }
+  std::sort(expected.begin(), expected.end());
+  EXPECT_EQ(files, expected);
   EXPECT_TRUE(Contains(r.out, "report: ")) << r.out;
   // The report records the command that made the run.
   EXPECT_TRUE(Contains(ReadText(out / "report.md"), "simulate " + problem_file_.string()))
@@ -728,6 +732,90 @@ TEST_F(CliSimulate, RunThatStopsEarlyIsAResultWithItsStatus) {
   EXPECT_EQ(m["status"], "position_error_limit") << m.dump(2);
   EXPECT_LT(m["sim_seconds"].get<double>(), kShortDuration);
   EXPECT_TRUE(m["rmse_steady"].is_null()) << "no steady-state window was reached";
+}
+
+// ------------------------------------------------------------------------------------------------
+// verify's terminal text
+
+/// The lines of `text` (without their '\n').
+std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+/// The words of `text`, joined by single spaces (so a wrapped text and its one-line form compare
+/// equal).
+std::string Words(const std::string& text) {
+  std::istringstream in(text);
+  std::string out;
+  for (std::string w; in >> w;) out += (out.empty() ? "" : " ") + w;
+  return out;
+}
+
+TEST(CliVerify, AFailureIsExplainedOneReasonPerLineWithinTheTerminalWidth) {
+  // A user reported about 900 characters on one line: the reasons of a failed verify are now
+  // one per line, wrapped at 100 columns with an indent, the failing condition and its margin
+  // first. certificate.json keeps the explanation as it was.
+  QUADTUNE_REQUIRE_BINARY();
+  TempDir work, capture;
+  // quad_450_rotors also declares actuation: rotors, which adds verify's long note on stderr.
+  for (const char* name : {"ha_park_2022.yaml", "quad_450_rotors.yaml"}) {
+    SCOPED_TRACE(name);
+    // Run in `work` with a short relative --out: the "wrote DIR/certificate.json" line holds a
+    // path, which is not wrapped.
+    const std::string dir = fs::path(name).stem().string();
+    const fs::path out = work / dir;
+    ASSERT_TRUE(fs::path(testing::QuadtuneBinary()).is_absolute());
+    const ProcessResult r =
+        RunQuadtune({"verify", (SourceDir() / "problems" / name).string(), "--out", dir, "--no-report"},
+                    capture.path(), "/dev/null", work.path());
+    ASSERT_TRUE(r.exited) << r.Describe();
+    ASSERT_EQ(r.exit_code, 1) << r.Describe();  // not certified
+    for (const std::string& text : {r.out, r.err}) {
+      for (const std::string& line : Lines(text)) EXPECT_LE(line.size(), 110u) << line;
+    }
+    const std::vector<std::string> lines = Lines(r.out);
+    ASSERT_GE(lines.size(), 6u) << r.out;
+    // The verdict, then which condition fails and by how much, then one reason per line (a
+    // reason's continuation lines are indented further).
+    EXPECT_TRUE(Contains(lines[0], ": NOT CERTIFIED (mode strict, evidence set-sampled)")) << r.out;
+    EXPECT_EQ(lines[1].rfind("  first failing condition: zeta_positive_on_set (margin -", 0), 0u) << r.out;
+    std::vector<std::string> reasons;
+    std::size_t i = 1;
+    for (; i < lines.size() && lines[i].rfind("  c0 = ", 0) != 0; ++i) {
+      if (lines[i].rfind("    ", 0) == 0) {
+        ASSERT_FALSE(reasons.empty()) << r.out;
+        reasons.back() += " " + lines[i];
+      } else {
+        ASSERT_EQ(lines[i].rfind("  ", 0), 0u) << lines[i];
+        reasons.push_back(lines[i]);
+      }
+    }
+    ASSERT_EQ(reasons.size(), 4u) << r.out;
+    EXPECT_EQ(Words(reasons[1]).rfind("zeta = eps_1 reaches 0 on {V_T <= mu_2}", 0), 0u) << reasons[1];
+    EXPECT_EQ(Words(reasons[2]).rfind("A certificate needs mu_2 >= V_T(0) = ", 0), 0u) << reasons[2];
+    EXPECT_EQ(Words(reasons[3]).rfind("What would change it: smaller disturbance rates", 0), 0u) << reasons[3];
+    // The rest of the summary is still there.
+    EXPECT_TRUE(Contains(r.out, "\n  claim: nothing is claimed: the verdict is not_certified\n")) << r.out;
+    EXPECT_TRUE(Contains(r.out, "\n  refutation: 2 runs, ")) << r.out;
+    EXPECT_TRUE(Contains(r.out, "wrote " + dir + "/certificate.json")) << r.out;
+    // certificate.json: the same words, in one explanation, and the same margin.
+    const json cert = ReadJson(out / "certificate.json");
+    std::string joined;
+    for (const std::string& reason : reasons) joined += (joined.empty() ? "" : " ") + reason;
+    EXPECT_EQ(Words(joined), Words(cert["explanation"].get<std::string>()));
+    EXPECT_EQ(cert["verdict"], "not_certified");
+    if (std::string(name) == "quad_450_rotors.yaml") {
+      EXPECT_TRUE(Contains(Words(r.err), "quadtune verify: note: Theorem 1 is about the paper's plant, which takes "
+                                         "(F, tau) exactly; this problem declares actuation: rotors"))
+          << r.err;
+      EXPECT_GE(Lines(r.err).size(), 2u) << r.err;  // wrapped
+    } else {
+      EXPECT_TRUE(r.err.empty()) << r.err;
+    }
+  }
 }
 
 // ------------------------------------------------------------------------------------------------

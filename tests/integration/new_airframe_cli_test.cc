@@ -1,6 +1,7 @@
 // The new-airframe path, end to end through the binary: init -> check -> tune -> pareto ->
 // verify -> report on a generated 2.2 kg quad, each step's output asserted; init's refusals; and a tune
 // that cannot be feasible explains itself (which hard goal, where, when, what to change).
+#include <algorithm>
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -52,6 +53,24 @@ TEST(NewAirframeCli, InitCheckTuneVerifyReportOnAGeneratedQuad) {
   EXPECT_TRUE(tune["infeasibility"].empty());
   EXPECT_LT(tune["best_cost"].get<double>(), tune["initial_cost"].get<double>());
   EXPECT_TRUE(fs::exists(fs::path(tune_dir) / "report.html"));
+  // The tune report: the before/after response first, then the rest; every scenario of the
+  // generated problem (nominal and its noisy copy) has its figures; the goal chart, every
+  // evaluation, the parallel coordinates of the gains and the disturbance rejection are drawn.
+  const json report = json::parse(ReadText(fs::path(tune_dir) / "report.json"));
+  ASSERT_FALSE(report["sections"].empty());
+  EXPECT_EQ(report["sections"][0]["id"], "response");
+  std::vector<std::string> figure_ids;
+  for (const auto& f : report["figures"]) figure_ids.push_back(f["id"].get<std::string>());
+  const auto has = [&figure_ids](const std::string& id) {
+    return std::find(figure_ids.begin(), figure_ids.end(), id) != figure_ids.end();
+  };
+  for (const char* id : {"response", "goal_chart", "trials", "parallel_gains", "disturbance_rejection", "rotor_speeds"}) {
+    EXPECT_TRUE(has(id)) << id << " missing from " << report["figures"].dump();
+  }
+  EXPECT_TRUE(std::any_of(figure_ids.begin(), figure_ids.end(),
+                          [](const std::string& id) { return id.rfind("rotor_speeds_", 0) == 0; }))
+      << "the second scenario's figures: " << report["figures"].dump();
+  EXPECT_TRUE(fs::exists(fs::path(tune_dir) / "trace.csv"));
 
   // Any Pareto point exports as a gains file that loads with the problem.
   r = RunQuadtune({"pareto", tune_dir}, work.path());

@@ -4,6 +4,7 @@
 // problems/ and for problems and gains built at random.
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -12,6 +13,7 @@
 #include <numbers>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -234,6 +236,26 @@ std::vector<fs::path> ProblemFiles() {
   return files;
 }
 
+// The resolved problems committed beside the reports (reports/**/problem.yaml and the
+// *_problem.yaml of Section 4) are what a reader re-runs and `quadtune report` re-reads: a key
+// renamed in the format must be renamed in them too.
+TEST(ProblemLoad, EveryProblemCommittedWithAReportLoads) {
+  int n = 0;
+  for (const auto& e : fs::recursive_directory_iterator(SourceDir() / "reports")) {
+    const std::string name = e.path().filename().string();
+    const bool problem = name == "problem.yaml" || name == "nominal.yaml" ||
+                         (name.size() > 13 && name.substr(name.size() - 13) == "_problem.yaml");
+    if (!e.is_regular_file() || !problem) continue;
+    ++n;
+    try {
+      (void)LoadProblemFile(e.path().string());
+    } catch (const InputError& err) {
+      ADD_FAILURE() << err.what();
+    }
+  }
+  EXPECT_GE(n, 5) << "the committed reports hold resolved problems (Section 4, quadratic)";
+}
+
 /// Save, load, compare; and saving again gives the same text (the writer is at a fixed point).
 void ExpectRoundTrip(const Problem& p, const std::string& what) {
   SCOPED_TRACE(what);
@@ -291,21 +313,21 @@ scenarios:
       steps: [{time: 2, rise_time: 0.5, value: [1, 0, -1]}, {time: 4, value: [0, 0.5, 0]}]
     torque_disturbance:
       sinusoids:
-        - {axis: x, amplitude: 2, frequency_hz: 1.5, phase: 0.1}
-        - {axis: z, torque_amplitude: 0.03, omega: 7, phase_deg: -30}
+        - {axis: x, amplitude_rad_s2: 2, frequency_hz: 1.5, phase: 0.1}
+        - {axis: z, amplitude_Nm: 0.03, omega: 7, phase_deg: -30}
     noise: {q_variance_rad2: 1e-4, q_dot_variance_rad2_s2: 2e-4, seed: 18446744073709551}
     mass_scale: 1.2
   - name: circle
     reference: {type: circle, center: [0, 0, 2], radius: 1.5, omega: 0.7, yaw: -0.5}
     initial_state: {p: [1.5, 0, 2], p_dot: [0, 0, 0], q: [0, 0, 0.1], q_dot: [0, 0, 0]}
     force_disturbance: {}
-    torque_disturbance: {constant: [0.01, 0.02, 0.03]}
+    torque_disturbance: {constant_rad_s2: [0.01, 0.02, 0.03]}
   - name: eight
     reference: {type: lissajous, center: [0, 0, 1], amplitude: [2, 1, 0], omega: [0.5, 1, 0],
                 phase_deg: [0, 90, 0], yaw: 0}
     initial_state: {p: [0, 1, 1], p_dot: [0, 0, 0], q: [0, 0, 0], q_dot: [0, 0, 0]}
     force_disturbance: {sinusoids: [{axis: y, amplitude: 0.3, omega_over_pi: 0.25}]}
-    torque_disturbance: {}
+    torque_disturbance: {constant_Nm: [0.001, 0, -0.002]}
   - name: paper
     reference: {type: ha_park_2022}
     initial_state: {p: [0, -3, 1], p_dot: [0, 0, 0], q: [0, 0, 0], q_dot: [0, 0, 0]}
@@ -341,6 +363,10 @@ TEST(ProblemRoundTrip, EveryKindOfReferenceDisturbanceAndOption) {
   ASSERT_EQ(p.scenarios.size(), 5u);
   EXPECT_NEAR15(p.scenarios[0].initial.q[1], -10.0 * kPi / 180.0, 1.0);
   EXPECT_NEAR15(p.scenarios[0].tau_d.axes[2].terms.at(0).amplitude, 0.03 / 0.02, 1.0);
+  EXPECT_EQ(p.scenarios[0].tau_d.axes[0].terms.at(0).amplitude, 2.0);
+  EXPECT_EQ(p.scenarios[1].tau_d.axes[2].offset, 0.03);
+  EXPECT_EQ(p.scenarios[2].tau_d.axes[0].offset, 0.001 / 0.01);
+  EXPECT_EQ(p.scenarios[2].tau_d.axes[2].offset, -0.002 / 0.02);
   EXPECT_NEAR15(p.scenarios[0].tau_d.axes[0].terms.at(0).omega, 2.0 * kPi * 1.5, 1.0);
   EXPECT_EQ(p.scenarios[0].noise.seed, 18446744073709551u);
   EXPECT_EQ(p.scenarios[0].d.steps.size(), 2u);
@@ -909,6 +935,208 @@ TEST(ProblemSave, NoiseIsAStandardDeviationInDegreesOrAVarianceWithItsUnitAndOld
   EXPECT_NE(m.find("expected q_std_deg (the standard deviation in deg) or q_variance_rad2"), std::string::npos) << m;
   m = LoadMessage(with("noise: {q_std_deg: -0.2, q_dot_std_deg_s: 0.5, seed: 7}"), "neg.yaml");
   EXPECT_NE(m.find("expected a standard deviation >= 0"), std::string::npos) << m;
+}
+
+// --- torque_disturbance: the unit in the key --------------------------------------------------
+
+/// tests/data/bad_inputs/valid/base.yaml (J = [0.082, 0.0845, 0.1377]) with its
+/// torque_disturbance block, the file's last lines, replaced by `block` (and, when given, its
+/// force_disturbance block by `force`).
+std::string BaseWithTorque(const std::string& block, const std::string& force = "") {
+  std::string t = ReadText(SourceDir() / "tests/data/bad_inputs/valid/base.yaml");
+  const std::size_t at = t.find("    torque_disturbance:\n");
+  EXPECT_NE(at, std::string::npos);
+  t = t.substr(0, at) + block;
+  if (!force.empty()) {
+    const std::string from = "    force_disturbance:\n      constant: [2.5, 1.25, 2]\n";
+    EXPECT_NE(t.find(from), std::string::npos);
+    t.replace(t.find(from), from.size(), force);
+  }
+  return t;
+}
+
+/// The line (1-based) where `key` first appears in the torque_disturbance block of `text` (or
+/// after it), for "file:LINE:" checks.
+int LineOf(const std::string& text, const std::string& key) {
+  const std::size_t at = text.find(key, text.find("    torque_disturbance:"));
+  EXPECT_NE(at, std::string::npos) << key;
+  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
+}
+
+TEST(ProblemTorqueDisturbance, EachKeyLoadsInItsUnitAndNewtonMetresAreDividedByTheAxisInertia) {
+  const Eigen::Vector3d J(0.082, 0.0845, 0.1377);
+  // Angular accelerations are taken as written.
+  Problem p = LoadProblemString(BaseWithTorque("    torque_disturbance:\n"
+                                               "      constant_rad_s2: [0.1, -0.2, 0.3]\n"
+                                               "      sinusoids:\n"
+                                               "        - {axis: y, amplitude_rad_s2: 2.5, frequency_hz: 1}\n"),
+                                "rad.yaml");
+  ASSERT_EQ(p.airframe.J, J);
+  const scenario::Disturbance& a = p.scenarios[0].tau_d;
+  EXPECT_EQ(a.axes[0].offset, 0.1);
+  EXPECT_EQ(a.axes[1].offset, -0.2);
+  EXPECT_EQ(a.axes[2].offset, 0.3);
+  ASSERT_EQ(a.axes[1].terms.size(), 1u);
+  EXPECT_EQ(a.axes[1].terms[0].amplitude, 2.5);
+  EXPECT_EQ(a.axes[1].terms[0].omega, 2.0 * kPi);
+  EXPECT_TRUE(a.axes[0].terms.empty() && a.axes[2].terms.empty());
+  // Torques are divided by J of their axis, exactly as the loader always divided torque_amplitude.
+  p = LoadProblemString(BaseWithTorque("    torque_disturbance:\n"
+                                       "      constant_Nm: [0.05, -0.05, 0.01]\n"
+                                       "      sinusoids:\n"
+                                       "        - {axis: x, amplitude_Nm: 0.03, frequency_hz: 3}\n"
+                                       "        - {axis: z, amplitude_Nm: 1.5e-4, frequency_hz: 2, phase_deg: 30}\n"),
+                        "nm.yaml");
+  const scenario::Disturbance& b = p.scenarios[0].tau_d;
+  EXPECT_EQ(b.axes[0].offset, 0.05 / J[0]);
+  EXPECT_EQ(b.axes[1].offset, -0.05 / J[1]);
+  EXPECT_EQ(b.axes[2].offset, 0.01 / J[2]);
+  ASSERT_EQ(b.axes[0].terms.size(), 1u);
+  ASSERT_EQ(b.axes[2].terms.size(), 1u);
+  EXPECT_EQ(b.axes[0].terms[0].amplitude, 0.03 / J[0]);
+  EXPECT_EQ(b.axes[2].terms[0].amplitude, 1.5e-4 / J[2]);
+  EXPECT_EQ(b.axes[2].terms[0].phase, 30.0 * kPi / 180.0);
+  // Both load back from the resolved problem bit for bit (it writes rad/s^2).
+  ExpectRoundTrip(p, "nm.yaml");
+  const std::string saved = SaveProblemString(p);
+  const std::string torque = saved.substr(saved.find("    torque_disturbance:\n"));
+  EXPECT_EQ(torque.rfind("    torque_disturbance:\n      constant_rad_s2: [", 0), 0u) << torque;
+  EXPECT_NE(torque.find("{axis: x, amplitude_rad_s2: "), std::string::npos) << torque;
+  EXPECT_EQ(torque.find("_Nm"), std::string::npos) << torque;
+  EXPECT_EQ(saved.find("torque_amplitude"), std::string::npos) << saved;
+  // force_disturbance keeps its one unit and its keys.
+  EXPECT_NE(saved.find("    force_disturbance:\n      constant: [2.5, 1.25, 2]\n"), std::string::npos) << saved;
+}
+
+TEST(ProblemTorqueDisturbance, OldSpellingsAreRefusedWithTheNewSpellingAndTheValueRewritten) {
+  struct Case {
+    std::string block, key_path, has;
+  };
+  for (const Case& c : {
+           Case{"    torque_disturbance:\n      constant: [0.1, 0, 0]\n",
+                "scenarios[0].torque_disturbance.constant: ",
+                "torque_disturbance.constant is now constant_rad_s2 (rad/s^2) or constant_Nm (N m, divided by the "
+                "axis inertia): write constant_rad_s2: [0.1, 0, 0]"},
+           Case{"    torque_disturbance:\n      constant: [1.717, -1.717, 0]\n      sinusoids:\n"
+                "        - {axis: x, amplitude_Nm: 0.03, frequency_hz: 3}\n",
+                "scenarios[0].torque_disturbance.constant: ", "write constant_rad_s2: [1.717, -1.717, 0]"},
+           Case{"    torque_disturbance:\n      sinusoids:\n        - {axis: x, amplitude: 0.01, omega: 0.2}\n",
+                "scenarios[0].torque_disturbance.sinusoids[0].amplitude: ",
+                "torque_disturbance.sinusoids[0].amplitude is now amplitude_rad_s2 (rad/s^2) or amplitude_Nm (N m, "
+                "divided by the axis inertia): write amplitude_rad_s2: 0.01"},
+           Case{"    torque_disturbance:\n      sinusoids:\n        - {axis: y, amplitude_rad_s2: 1, omega: 1}\n"
+                "        - {axis: z, torque_amplitude: 1.5e-4, frequency_hz: 2}\n",
+                "scenarios[0].torque_disturbance.sinusoids[1].torque_amplitude: ",
+                "torque_disturbance.sinusoids[1].torque_amplitude is now amplitude_Nm (N m, divided by the axis "
+                "inertia): write amplitude_Nm: 1.5e-4"},
+           Case{"    torque_disturbance: {constant: [0.01, 0.02, 0.03]}\n",
+                "scenarios[0].torque_disturbance.constant: ", "write constant_rad_s2: [0.01, 0.02, 0.03]"},
+           // A value that is not a number: still the new spelling, without a value to copy.
+           Case{"    torque_disturbance:\n      sinusoids:\n        - {axis: x, amplitude: big, omega: 1}\n",
+                "scenarios[0].torque_disturbance.sinusoids[0].amplitude: ",
+                "amplitude is now amplitude_rad_s2 (rad/s^2) or amplitude_Nm"}}) {
+    SCOPED_TRACE(c.block);
+    const std::string text = BaseWithTorque(c.block);
+    const std::string m = LoadMessage(text, "old.yaml");
+    const std::string old_key = c.key_path.substr(c.key_path.rfind('.') + 1, c.key_path.size() - c.key_path.rfind('.') - 3);
+    const int line = LineOf(text, old_key + ":");
+    EXPECT_NE(m.find("old.yaml:" + std::to_string(line) + ":"), std::string::npos) << m;
+    EXPECT_NE(m.find(c.key_path), std::string::npos) << m;
+    EXPECT_NE(m.find(c.has), std::string::npos) << m;
+  }
+  // The rewritten spelling loads, to what the old one meant.
+  const Problem p = LoadProblemString(
+      BaseWithTorque("    torque_disturbance:\n      constant_rad_s2: [0.1, 0, 0]\n      sinusoids:\n"
+                     "        - {axis: z, amplitude_Nm: 1.5e-4, frequency_hz: 2}\n"),
+      "new.yaml");
+  EXPECT_EQ(p.scenarios[0].tau_d.axes[0].offset, 0.1);
+  EXPECT_EQ(p.scenarios[0].tau_d.axes[2].terms.at(0).amplitude, 1.5e-4 / 0.1377);
+  // An old key is neither suggested nor listed for a misspelt key.
+  const std::string m = LoadMessage(BaseWithTorque("    torque_disturbance:\n      constant_rad_s: [0.1, 0, 0]\n"),
+                                    "typo.yaml");
+  EXPECT_NE(m.find("did you mean 'constant_rad_s2'?"), std::string::npos) << m;
+  EXPECT_NE(m.find("(valid keys: constant_rad_s2, constant_Nm, sinusoids, steps)"), std::string::npos) << m;
+}
+
+TEST(ProblemTorqueDisturbance, BothSpellingsOfOneQuantityOrNeitherAmplitudeAreRefused) {
+  std::string text = BaseWithTorque("    torque_disturbance:\n      constant_rad_s2: [0.1, 0, 0]\n"
+                                    "      constant_Nm: [0.01, 0, 0]\n");
+  std::string m = LoadMessage(text, "both.yaml");
+  EXPECT_NE(m.find("both.yaml:" + std::to_string(LineOf(text, "constant_Nm:")) + ":"), std::string::npos) << m;
+  EXPECT_NE(m.find("scenarios[0].torque_disturbance.constant_Nm: give constant_rad_s2 (rad/s^2) or constant_Nm "
+                   "(N m), not both"),
+            std::string::npos)
+      << m;
+  text = BaseWithTorque("    torque_disturbance:\n      sinusoids:\n"
+                        "        - {axis: x, amplitude_rad_s2: 1, amplitude_Nm: 0.1, omega: 1}\n");
+  m = LoadMessage(text, "both.yaml");
+  EXPECT_NE(m.find("scenarios[0].torque_disturbance.sinusoids[0].amplitude_Nm: give amplitude_rad_s2 (rad/s^2) or "
+                   "amplitude_Nm (N m), not both"),
+            std::string::npos)
+      << m;
+  m = LoadMessage(BaseWithTorque("    torque_disturbance:\n      sinusoids:\n        - {axis: x, omega: 1}\n"),
+                  "none.yaml");
+  EXPECT_NE(m.find("scenarios[0].torque_disturbance.sinusoids[0]: expected exactly one of amplitude_rad_s2 "
+                   "[rad/s^2], amplitude_Nm [N m]"),
+            std::string::npos)
+      << m;
+}
+
+TEST(ProblemTorqueDisturbance, TorqueKeysInForceDisturbanceAreRefused) {
+  // force_disturbance has one unit (m/s^2) and keeps its keys.
+  for (const auto& [force, key] :
+       {std::pair{std::string("    force_disturbance:\n      constant_Nm: [1, 0, 0]\n"), std::string("constant_Nm")},
+        std::pair{std::string("    force_disturbance:\n      constant_rad_s2: [1, 0, 0]\n"),
+                  std::string("constant_rad_s2")},
+        std::pair{std::string("    force_disturbance: {sinusoids: [{axis: x, amplitude_Nm: 1, omega: 1}]}\n"),
+                  std::string("sinusoids[0].amplitude_Nm")},
+        std::pair{std::string("    force_disturbance: {sinusoids: [{axis: x, torque_amplitude: 1, omega: 1}]}\n"),
+                  std::string("sinusoids[0].torque_amplitude")}}) {
+    const std::string m = LoadMessage(
+        BaseWithTorque("    torque_disturbance: {}\n", force), "force.yaml");
+    EXPECT_NE(m.find("scenarios[0].force_disturbance." + key + ": "), std::string::npos) << m;
+    EXPECT_NE(m.find("is only valid in torque_disturbance"), std::string::npos) << m;
+    EXPECT_NE(m.find("m/s^2"), std::string::npos) << m;
+  }
+}
+
+TEST(ProblemTorqueDisturbance, PaperProblemsLoadToTheNumbersOfTheOldSpelling) {
+  // Section 4's tau_d: a torque of 1/sqrt(3) N m per axis divided by that axis' inertia, as the
+  // old torque_amplitude gave it (the same division, so the same doubles: the golden traces of
+  // these files did not change).
+  const double tau = 0.5773502691896258;
+  const Eigen::Vector3d J(0.082, 0.0845, 0.1377);
+  const double omega[3] = {8.0 * kPi, 1.0 * kPi, 4.0 * kPi};
+  const double phase[3] = {0.0, 0.0, 90.0 * kPi / 180.0};
+  for (const char* file : {"ha_park_2022.yaml", "ha_park_2022_rbsmc.yaml", "ha_park_2022_tune.yaml"}) {
+    SCOPED_TRACE(file);
+    const Problem p = LoadProblemFile((SourceDir() / "problems" / file).string());
+    ASSERT_EQ(p.airframe.J, J);
+    ASSERT_FALSE(p.scenarios.empty());
+    for (const scenario::Scenario& s : p.scenarios) {
+      SCOPED_TRACE(s.name);
+      EXPECT_TRUE(s.tau_d.steps.empty());
+      for (int i = 0; i < 3; ++i) {
+        EXPECT_EQ(s.tau_d.axes[i].offset, 0.0);
+        ASSERT_EQ(s.tau_d.axes[i].terms.size(), 1u);
+        EXPECT_EQ(s.tau_d.axes[i].terms[0].amplitude, tau / J[i]);
+        EXPECT_EQ(s.tau_d.axes[i].terms[0].omega, omega[i]);
+        EXPECT_EQ(s.tau_d.axes[i].terms[0].phase, phase[i]);
+      }
+      // And the independent builder of the paper's scenario agrees (to rounding).
+      for (int i = 0; i < 3; ++i) {
+        ExpectSignalsNear(s.tau_d.axes[i], quadtune::testing::PaperScenario().tau_d.axes[i], "tau_d");
+      }
+    }
+  }
+  // The other problems with constants in rad/s^2: the numbers written, unchanged.
+  const Problem q = LoadProblemFile((SourceDir() / "problems/quad_450.yaml").string());
+  EXPECT_EQ(q.scenarios[0].tau_d.axes[0].offset, 1.717);
+  EXPECT_EQ(q.scenarios[0].tau_d.axes[1].offset, -1.717);
+  EXPECT_EQ(q.scenarios[0].tau_d.axes[0].terms.at(0).amplitude, 0.03 / q.airframe.J[0]);
+  EXPECT_EQ(q.scenarios[0].tau_d.axes[2].terms.at(0).amplitude, 0.01 / q.airframe.J[2]);
+  const Problem h = LoadProblemFile((SourceDir() / "problems/hover_450_certified.yaml").string());
+  EXPECT_EQ(h.scenarios[0].tau_d.axes[0].terms.at(0).amplitude, 0.01);
 }
 
 }  // namespace

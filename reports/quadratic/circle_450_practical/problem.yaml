@@ -67,10 +67,10 @@ scenarios:
       sinusoids: [{axis: x, amplitude: 0.02, omega: 0.10000000000000001, phase: 0}, {axis: y, amplitude: 0.02, omega: 0.10000000000000001, phase: 1}]
       steps: []
     torque_disturbance:
-      constant: [0, 0, 0]
-      sinusoids: [{axis: x, amplitude: 0.01, omega: 0.20000000000000001, phase: 0}]
+      constant_rad_s2: [0, 0, 0]
+      sinusoids: [{axis: x, amplitude_rad_s2: 0.01, omega: 0.20000000000000001, phase: 0}]
       steps: []
-    noise: {q_variance: 0, q_dot_variance: 0, seed: 0}
+    noise: {q_variance_rad2: 0, q_dot_variance_rad2_s2: 0, seed: 0}
     mass_scale: 1
 certify:
   mode: strict

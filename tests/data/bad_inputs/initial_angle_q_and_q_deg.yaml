@@ -51,6 +51,6 @@ scenarios:
       constant: [2.5, 1.25, 2]
     torque_disturbance:
       sinusoids:
-        - {axis: x, torque_amplitude: 0.5773502691896258, omega_over_pi: 8}
-        - {axis: y, torque_amplitude: 0.5773502691896258, omega_over_pi: 1}
-        - {axis: z, torque_amplitude: 0.5773502691896258, omega_over_pi: 4, phase_deg: 90}
+        - {axis: x, amplitude_Nm: 0.5773502691896258, omega_over_pi: 8}
+        - {axis: y, amplitude_Nm: 0.5773502691896258, omega_over_pi: 1}
+        - {axis: z, amplitude_Nm: 0.5773502691896258, omega_over_pi: 4, phase_deg: 90}

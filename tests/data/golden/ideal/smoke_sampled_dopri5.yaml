@@ -63,6 +63,6 @@ scenarios:
       # tau_d = [sin(8 pi t)/sqrt(3)/Jxx, sin(pi t)/sqrt(3)/Jyy, cos(4 pi t)/sqrt(3)/Jzz]:
       # a torque of 1/sqrt(3) N m per axis, divided by that axis' inertia.
       sinusoids:
-        - {axis: x, torque_amplitude: 0.5773502691896258, omega_over_pi: 8}
-        - {axis: y, torque_amplitude: 0.5773502691896258, omega_over_pi: 1}
-        - {axis: z, torque_amplitude: 0.5773502691896258, omega_over_pi: 4, phase_deg: 90}
+        - {axis: x, amplitude_Nm: 0.5773502691896258, omega_over_pi: 8}
+        - {axis: y, amplitude_Nm: 0.5773502691896258, omega_over_pi: 1}
+        - {axis: z, amplitude_Nm: 0.5773502691896258, omega_over_pi: 4, phase_deg: 90}
