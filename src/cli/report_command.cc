@@ -44,7 +44,8 @@ void AddReportCommand(CLI::App& app, Context& ctx) {
       ->required()
       ->check(CLI::ExistingDirectory);
   cmd->add_flag("--no-simulate", args->no_simulate,
-                "Plot only trace.csv: do not re-simulate a tuned run's tuned and initial gains");
+                "Plot only the run's own traces: simulate nothing (no missing scenario, no initial "
+                "gains of a tune, no disturbance-rejection frequency response)");
   cmd->add_option("--gnuplot", args->gnuplot, "gnuplot program (name on PATH or path)")
       ->capture_default_str();
   cmd->callback([&ctx, args] { ctx.action = [&ctx, args] { return RunReport(*args, ctx); }; });
