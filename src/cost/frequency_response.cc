@@ -417,8 +417,16 @@ std::vector<FrequencyPoint> DisturbanceFrequencyResponse(const model::Airframe& 
     periods = std::min(periods, std::floor((options.max_duration - transient) / period));
     sim::SimulationOptions o = simulation;
     o.duration = RoundUpTo(transient + periods * period, quantum);
+    // Samples are bounded like steps: an adaptive integrator's dense output samples (and
+    // evaluates the law) every dt whatever its step count, and the recorder keeps the fit
+    // window's samples, so a problem's very fine sample_period must not set dt alone.
+    const double max_samples = static_cast<double>(options.max_steps);
     double dt = std::min(simulation.sample_period, period / kSamplesPerPeriod);
     if (quantum > 0.0) dt = quantum * std::max(1.0, std::floor(dt / quantum + 1e-9));
+    if (o.duration / dt > max_samples) {
+      dt = o.duration / max_samples;
+      if (quantum > 0.0) dt = quantum * std::max(1.0, std::ceil(dt / quantum - 1e-9));
+    }
     o.sample_period = dt;
     if (period / dt < kMinSamplesPerPeriod) {
       p.failure = "the " + FormatNumber(dt) + " s step of the loop gives fewer than " +

@@ -128,6 +128,16 @@ std::string PrefixIds(std::string svg, const std::string& prefix) {
   return svg;
 }
 
+/// Whether a series has a point gnuplot can draw (finite, magnitude at most 1e300).
+bool HasDrawablePoint(const Series& sr) {
+  for (std::size_t i = 0; i < sr.x.size() && i < sr.y.size(); ++i) {
+    if (std::isfinite(sr.x[i]) && std::isfinite(sr.y[i]) && std::abs(sr.x[i]) <= 1e300 && std::abs(sr.y[i]) <= 1e300) {
+      return true;
+    }
+  }
+  return false;
+}
+
 }  // namespace
 
 std::string FindProgram(const std::string& program) {
@@ -245,6 +255,12 @@ std::string GnuplotScript(const FigureSpec& f, const std::string& output) {
           s << "\n";  // a blank line ends one polyline of the series
           continue;
         }
+        // gnuplot reads a magnitude above about 9e307 as undefined: such a point is left out.
+        const auto drawable = [](double v) { return std::isfinite(v) && std::abs(v) <= 1e300; };
+        if (!drawable(sr.x[i]) || !drawable(sr.y[i]) ||
+            (sr.kind == SeriesKind::kBand && i < sr.y2.size() && !drawable(sr.y2[i]))) {
+          continue;
+        }
         s << Number(sr.x[i]) << " " << Number(sr.y[i]);
         if (sr.kind == SeriesKind::kBand) s << " " << Number(i < sr.y2.size() ? sr.y2[i] : sr.y[i]);
         s << "\n";
@@ -267,7 +283,7 @@ std::string GnuplotScript(const FigureSpec& f, const std::string& output) {
   bool later_keys = false;
   for (std::size_t i = 0; i < f.panels.size(); ++i) {
     for (const Series& sr : f.panels[i].series) {
-      if (sr.title.empty()) continue;
+      if (sr.title.empty() || !HasDrawablePoint(sr)) continue;
       if (i == 0) keyed.insert(sr.title);
       else if (!keyed.count(sr.title)) later_keys = true;
     }
@@ -325,9 +341,10 @@ std::string GnuplotScript(const FigureSpec& f, const std::string& output) {
     }
     // A series without points (a column the trace lacks) is left out: gnuplot refuses to plot
     // an empty block. A panel with none says so.
-    if (std::none_of(p.series.begin(), p.series.end(), [](const Series& sr) { return !sr.x.empty(); })) {
+    if (std::none_of(p.series.begin(), p.series.end(), [](const Series& sr) { return HasDrawablePoint(sr); })) {
       block += static_cast<int>(p.series.size());
-      s << "set label 1 \"no data\" at graph 0.5, graph 0.5 center\n"
+      s << "unset logscale x\nunset logscale y\nset xrange [*:*]\nset yrange [*:*]\nunset key\n"
+        << "set label 1 \"no data\" at graph 0.5, graph 0.5 center\n"
         << "plot [0:1] [0:1] NaN notitle\n"
         << "unset label 1\n";
       continue;
@@ -336,7 +353,7 @@ std::string GnuplotScript(const FigureSpec& f, const std::string& output) {
     bool first_plotted = true;
     for (std::size_t k = 0; k < p.series.size(); ++k) {
       const Series& sr = p.series[k];
-      if (sr.x.empty()) {
+      if (!HasDrawablePoint(sr)) {
         ++block;
         continue;
       }

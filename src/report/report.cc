@@ -2271,8 +2271,17 @@ struct Builder {
       f.caption = "Commanded thrust F and torques τ " + ref("inputs") + "; the thrust limits of four rotors are dash-dotted. " + coarse + cap;
       AddFigure(s, f);
     }
-    {  // Rotor usage against the limits: w_i^2 / w_max^2, so that 1 is the limit on every panel.
-      const std::vector<model::Rotor> rotors = p ? p->airframe.Rotors() : std::vector<model::Rotor>(4, model::Rotor{});
+    if (!p) {  // Without the problem the limits are unknown: the squared speeds as they are.
+      FigureSpec f = spec("rotor_speeds", "Squared rotor speeds", 2, 2, 1000, 640);
+      for (int r = 1; r <= 4; ++r) {
+        f.panels.push_back(AxisPanel(g, "rotor " + std::to_string(r), "w_" + std::to_string(r) + "^2 [rad^2/s^2]",
+                                     "w" + std::to_string(r) + "_sq"));
+      }
+      f.caption = "Squared rotor speeds w_i^2 that the inverse mixer (3) needs for the commanded (F, τ). Without "
+                  "problem.yaml the rotors' limits are unknown, so none is drawn. " + cap;
+      AddFigure(s, f);
+    } else {  // Rotor usage against the limits: w_i^2 / w_max^2, so that 1 is the limit on every panel.
+      const std::vector<model::Rotor> rotors = p->airframe.Rotors();
       const int n_rotors = static_cast<int>(rotors.size());
       FigureSpec f = spec("rotor_speeds", "Rotor usage", (n_rotors + 1) / 2, 2, 1000, 300 * ((n_rotors + 1) / 2) + 40);
       std::vector<std::string> clipped;
@@ -2306,11 +2315,10 @@ struct Builder {
         f.panels.push_back(pr);
       }
       f.caption = "Rotor usage w_i^2 / w_max^2: the squared speeds that the inverse mixer (3) needs for the commanded (F, τ), as a "
-                  "share of the limit (1, dash-dotted" +
-                  (p ? "; w_max = " + Fmt(p->airframe.w_max) + " rad/s" : std::string()) +
+                  "share of the limit (1, dash-dotted; w_max = " + Fmt(p->airframe.w_max) + " rad/s" +
                   "). Outside [w_min^2 / w_max^2, 1] the command is not flyable. " +
                   (clipped.empty() ? std::string()
-                                   : "The y range holds 99% of the samples; outside it, clipped: " + Join(clipped, ", ") + ". ") +
+                                   : "The y range holds about 99% of the samples drawn; outside it, clipped: " + Join(clipped, ", ") + ". ") +
                   cap;
       AddFigure(s, f);
     }
@@ -2692,7 +2700,7 @@ struct Builder {
 
   /// Lines that would be solid blobs at the figure's size (a fast signal: TooFastToDraw) are
   /// drawn as their envelope, the band between the minimum and maximum over slices of a few
-  /// samples each, with "(min-max band)" in the legend.
+  /// samples each, under the line's legend entry; the caption says so.
   static void BandFastLines(FigureSpec* f) {
     const std::size_t px = static_cast<std::size_t>(std::max(100, f->width / std::max(1, f->cols) - 100));
     bool banded = false;
@@ -2775,13 +2783,20 @@ struct Builder {
     }
     Section s{"disturbance-rejection", "Disturbance rejection (frequency response)", {}};
     FigureSpec f{"disturbance_rejection", "Disturbance rejection", "", 1, 2, 1000, 540, {obs, err}};
+    const bool exact_z = p->airframe.actuation.ideal() && p->simulation.loop == sim::LoopType::kContinuous;
     f.caption = "From rest at a hover setpoint, the closed loop of this problem (its plant, law, loop type and integrator) "
                 "flies a small sinusoidal force disturbance on x and z and a roll torque disturbance at each frequency ω; "
                 "after the transient, the steady amplitude of each response is fitted and divided by the disturbance's. "
                 "Left: what the observers leave (1: nothing removed; below 1 at low frequency: the observer cancels slow "
                 "disturbances). Right: the position error (force) and the roll error (torque). Lines: the closed forms "
-                "of the linearised loop (exact on z, the attitude coupling dropped on x and roll). Markers: measured." +
-                std::string(saturated ? " At some frequency the command saturated a rotor even at a tenth of the amplitude: those points are not linear." : "") +
+                "of the loop linearised about hover with ideal actuation and a continuous law" +
+                std::string(exact_z ? " (exact on z here; on x and roll the attitude coupling is dropped)"
+                                    : " (this problem's " +
+                                          std::string(p->airframe.actuation.ideal() ? "sampled loop" : "rotor actuation") +
+                                          " is not in them: the markers are the loop's own answer)") +
+                ". Markers: measured." +
+                std::string(saturated ? " At some frequency a rotor's command left its range at every amplitude tried "
+                                        "(down to a hundredth of the first): those points include the limit's effect." : "") +
                 (failed.empty() ? std::string() : " Not measured: " + Join(failed, "; ") + ".");
     AddFigure(s, f);
     doc.sections.push_back(std::move(s));

@@ -287,10 +287,17 @@ std::vector<Trial> ParseTrials(const std::string& text) {
     const ordered_json j = ordered_json::parse(line, nullptr, false);
     if (j.is_discarded() || !j.is_object() || !j.contains("start") || !j.contains("u")) continue;
     try {
+      // Integers in int's range only (a float or a huge number is not a record of this format).
+      const auto integer = [&j](const char* key, int* out) {
+        const auto& v = j.at(key);
+        if (!v.is_number_integer()) return false;
+        const long long x = v.get<long long>();
+        if (x < -1'000'000'000LL || x > 1'000'000'000LL) return false;
+        *out = static_cast<int>(x);
+        return true;
+      };
       Trial t;
-      t.start = j.at("start").get<int>();
-      t.index = j.at("index").get<int>();
-      t.stage = j.at("stage").get<int>();
+      if (!integer("start", &t.start) || !integer("index", &t.index) || !integer("stage", &t.stage)) continue;
       t.u = j.at("u").get<std::vector<double>>();
       t.cost = j.at("cost").is_number() ? j.at("cost").get<double>() : std::nan("");
       t.feasible = j.at("feasible").get<bool>();
@@ -305,6 +312,11 @@ std::vector<Trial> ParseTrials(const std::string& text) {
       continue;  // not a record of this format
     }
   }
+  // In (start, index) order, not the journal's: parallel starts append in the order they finish,
+  // which depends on the thread count.
+  std::stable_sort(trials.begin(), trials.end(), [](const Trial& a, const Trial& b) {
+    return a.start != b.start ? a.start < b.start : a.index < b.index;
+  });
   return trials;
 }
 
@@ -388,8 +400,6 @@ RunData LoadRun(const std::string& dir, bool simulate) {
   };
   const bool assurance_run = fs::exists(d / "stress.json") || fs::exists(d / "guarantee.json");
   for (std::size_t i = 0; i < names.size(); ++i) {
-    // A stress or guarantee run holds the worst member's trace.csv only.
-    if (i > 0 && assurance_run) break;
     const std::string file = i == 0 ? "trace.csv" : "trace_" + names[i] + ".csv";
     const std::optional<std::size_t> k = index_in_problem(names[i]);
     if (fs::exists(d / file)) {
@@ -421,7 +431,9 @@ RunData LoadRun(const std::string& dir, bool simulate) {
   }
   // A stress or guarantee run: its problem.yaml and trace.csv are the worst member's; the
   // nominal member (nominal.yaml: the problem as written, same gains) is overlaid.
-  if (assurance_run && !r.traces.empty()) r.traces.front().label = "worst member";
+  if (assurance_run) {
+    for (TraceTable& t : r.traces) t.label = "worst member";
+  }
   if (assurance_run && simulate && fs::exists(d / "nominal.yaml")) {
     const problem::Problem nominal = problem::LoadProblemFile((d / "nominal.yaml").string());
     if (!nominal.scenarios.empty()) {

@@ -55,8 +55,9 @@ struct Trial {
   double violation = 0.0;               ///< max(0, largest constraint): how far from feasible.
 };
 
-/// The records of journal text (tune/journal.h's format); header, resume markers and torn
-/// lines are skipped: the report shows what a journal holds, and tune itself refuses a bad one.
+/// The records of journal text (tune/journal.h's format), in (start, index) order, the same for
+/// any thread count; header, resume markers, torn lines and records with out-of-range fields
+/// are skipped: the report shows what a journal holds, and tune itself refuses a bad one.
 [[nodiscard]] std::vector<Trial> ParseTrials(const std::string& text);
 
 struct RunData {

@@ -773,8 +773,16 @@ TEST(CliVerify, AFailureIsExplainedOneReasonPerLineWithinTheTerminalWidth) {
                     capture.path(), "/dev/null", work.path());
     ASSERT_TRUE(r.exited) << r.Describe();
     ASSERT_EQ(r.exit_code, 1) << r.Describe();  // not certified
+    // The terminal text is wrapped at 100 columns (common/text.h kTerminalWidth); a column is a
+    // character, not a byte (the explanations hold μ and ≤, two and three bytes in UTF-8).
+    constexpr std::size_t kColumns = 100;
+    const auto columns = [](const std::string& line) {
+      return static_cast<std::size_t>(std::count_if(line.begin(), line.end(), [](char c) {
+        return (static_cast<unsigned char>(c) & 0xC0) != 0x80;  // not a UTF-8 continuation byte
+      }));
+    };
     for (const std::string& text : {r.out, r.err}) {
-      for (const std::string& line : Lines(text)) EXPECT_LE(line.size(), 110u) << line;
+      for (const std::string& line : Lines(text)) EXPECT_LE(columns(line), kColumns) << line;
     }
     const std::vector<std::string> lines = Lines(r.out);
     ASSERT_GE(lines.size(), 6u) << r.out;

@@ -125,9 +125,12 @@ TEST(ReportBrowserTest, OpensOfflineWithEveryFigureAndTable) {
 }
 
 // Layout in a real browser at two widths. A desktop window of 1280 x 1000 px: the first screen
-// holds the verdict and, below it, the whole before/after time response. The printable width of
-// A4 (210 mm less the report's 2 x 12 mm @page margins, 186 mm = 703 px at 96 px/in) and the
-// desktop width: no table, figure or code block runs past the page. The report has no script,
+// holds the verdict and, below it, the whole before/after time response. At the desktop width and
+// at the printable width of A4 (210 mm less the report's 2 x 12 mm @page margins, 186 mm = 703 px
+// at 96 px/in), in screen media: no table, figure or code block runs past the page. The narrow
+// width applies the report's max-width rule for small windows, whose wrapping the print rule
+// repeats (with smaller type); print media itself is exercised only by printing to PDF below,
+// which must give a PDF. The report has no script,
 // so a measuring page of the test's own opens it twice in iframes (file access between local
 // files allowed) and writes what it measured into its DOM, which --dump-dom returns. Printing
 // to PDF must give a PDF.

@@ -34,6 +34,12 @@ using ::quadtune::testing::SourceDir;
 using ::quadtune::testing::TempDir;
 using ::quadtune::testing::WriteText;
 
+std::size_t Count(const std::string& s, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t p = s.find(what); p != std::string::npos; p = s.find(what, p + what.size())) ++n;
+  return n;
+}
+
 TEST(ReportFormatTest, NeverPrintsNanOrInf) {
   EXPECT_EQ(Fmt(std::nan("")), "n/a");
   EXPECT_EQ(Fmt(INFINITY), "n/a");
@@ -597,6 +603,39 @@ TEST(ReportTrialsTest, ParsesRecordsAndSkipsHeaderMarkersAndTornLines) {
   EXPECT_TRUE(t[2].feasible);
   EXPECT_EQ(t[2].violation, 0.0) << "a met constraint is no violation";
   EXPECT_EQ(t[2].u, (std::vector<double>{0.2, 0.8}));
+}
+
+TEST(ReportTrialsTest, TrialsAreInStartAndIndexOrderAndOutOfRangeRecordsAreSkipped) {
+  // Parallel starts append in the order they finish; the report must not depend on it.
+  const std::string text =
+      R"({"start":1,"index":0,"stage":0,"u":[0.1],"cost":1.0,"constraints":[],"feasible":true})" "\n"
+      R"({"start":0,"index":1,"stage":0,"u":[0.2],"cost":1.0,"constraints":[],"feasible":true})" "\n"
+      R"({"start":1e30,"index":0,"stage":0,"u":[0.3],"cost":1.0,"constraints":[],"feasible":true})" "\n"
+      R"({"start":0,"index":0,"stage":0,"u":[0.4],"cost":1.0,"constraints":[],"feasible":true})" "\n"
+      R"({"start":-1,"index":0,"stage":-1,"u":[0.5],"cost":1.0,"constraints":[],"feasible":true})" "\n";
+  const std::vector<Trial> t = ParseTrials(text);
+  ASSERT_EQ(t.size(), 4u) << "start 1e30 is not a record of this format";
+  const std::vector<std::pair<int, int>> order = {{t[0].start, t[0].index}, {t[1].start, t[1].index},
+                                                  {t[2].start, t[2].index}, {t[3].start, t[3].index}};
+  EXPECT_EQ(order, (std::vector<std::pair<int, int>>{{-1, 0}, {0, 0}, {0, 1}, {1, 0}}));
+}
+
+TEST(ReportPlotsTest, PanelsWithoutDrawablePointsSayNoDataEvenOnLogAxes) {
+  // A log panel whose series are all empty, and a panel whose only points are beyond what
+  // gnuplot reads (|v| > 9e307), render as "no data" instead of failing; a series with some
+  // drawable points keeps them.
+  FigureSpec f{"robust", "Robust", "", 1, 3, 1200, 400, {}};
+  Panel empty{"empty", "x", "y", {{"none", {}, {}, SeriesKind::kLine, 0, {}}}, false, true, true, {}, {}};
+  Panel huge{"huge", "x", "y", {{"big", {0, 1}, {1e308, -1e308}, SeriesKind::kPoints, 0, {}}}, false, false, false, {}, {}};
+  Panel mixed{"mixed", "x", "y", {{"some", {0, 1, 2}, {1, 1e308, 2}, SeriesKind::kLine, 0, {}}}, false, true, false, {}, {}};
+  f.panels = {empty, huge, mixed};
+  const std::string gnuplot = FindProgram("gnuplot");
+  if (gnuplot.empty()) GTEST_SKIP() << "gnuplot is not installed";
+  std::string svg;
+  ASSERT_NO_THROW(svg = RenderFigureSvg(f, gnuplot));
+  EXPECT_EQ(Count(svg, "no data"), 2u) << svg.substr(0, 2000);
+  const std::string script = GnuplotScript(f, "out.svg");
+  EXPECT_EQ(script.find("1e+308"), std::string::npos) << "an undrawable value reached gnuplot";
 }
 
 TEST(ReportTrialsTest, EveryEvaluationAndTheParallelCoordinatesComeFromTheJournal) {
