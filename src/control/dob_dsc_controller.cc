@@ -10,7 +10,7 @@ std::vector<ValidationError> DobDscGains::Validate(const std::string& prefix) co
     for (int i = 0; i < v.size(); ++i) {
       if (!(std::isfinite(v[i]) && v[i] > 0.0)) {
         errors.push_back({.key_path = prefix + name + "[" + std::to_string(i) + "]",
-                          .message = "expected a finite gain > 0, got " + std::to_string(v[i])});
+                          .message = "expected a finite gain > 0, got " + FormatNumber(v[i])});
       }
     }
   };
@@ -24,7 +24,7 @@ std::vector<ValidationError> DobDscGains::Validate(const std::string& prefix) co
   check("Gamma2", Gamma2);
   if (!(std::isfinite(eps2) && eps2 > 0.0)) {
     errors.push_back({.key_path = prefix + "eps2",
-                      .message = "expected a finite number > 0, got " + std::to_string(eps2)});
+                      .message = "expected a finite number > 0, got " + FormatNumber(eps2)});
   }
   return errors;
 }

@@ -52,7 +52,7 @@ std::vector<ValidationError> RbSmcGains::Validate(const std::string& prefix) con
     errors.push_back({.key_path = prefix + key,
                       .message = std::string(allow_zero ? "expected a finite gain >= 0, got "
                                                         : "expected a finite gain > 0, got ") +
-                                 std::to_string(v)});
+                                 FormatNumber(v)});
   };
   auto check = [&](const std::string& name, const Eigen::Vector3d& v, bool allow_zero) {
     for (int i = 0; i < 3; ++i) bad(name + "[" + std::to_string(i) + "]", v[i], allow_zero);

@@ -61,6 +61,16 @@ TEST(DobDscGainsTest, ValidateNamesEachBadEntry) {
                                               "controller.gains.eps2"));
 }
 
+TEST(DobDscGainsTest, ValidateShowsASmallBadValueAsItIs) {
+  // std::to_string printed -1e-7 as "-0.000000", which reads as a zero that is not there.
+  DobDscGains k;
+  k.Gamma1[1] = -1e-7;
+  const auto errors = k.Validate("controller.gains.");
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_NE(errors[0].message.find("got -1e-07"), std::string::npos) << errors[0].message;
+  EXPECT_EQ(errors[0].message.find("0.000000"), std::string::npos) << errors[0].message;
+}
+
 TEST(DobDscControllerTest, DescribesItself) {
   const DobDscController c(DobDscGains::HaPark2022(), quadtune::testing::PaperAirframe());
   EXPECT_EQ(c.name(), "dob_dsc");

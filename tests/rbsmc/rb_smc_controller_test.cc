@@ -93,6 +93,14 @@ TEST(RbSmcGainsTest, ValidateNamesEachBadEntry) {
                                               "controller.gains.omega_n"));
 }
 
+TEST(RbSmcGainsTest, ValidateShowsASmallBadValueAsItIs) {
+  RbSmcGains g;
+  g.eta[0] = -2.5e-8;  // std::to_string printed "-0.000000"
+  const auto errors = g.Validate("controller.gains.");
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_NE(errors[0].message.find("got -2.5e-08"), std::string::npos) << errors[0].message;
+}
+
 TEST(RbSmcOptionsTest, SpellingsRoundTripAndUnknownOnesAreRejected) {
   for (auto v : {RbSmcSwitching::kTanh, RbSmcSwitching::kSgn}) {
     RbSmcSwitching w = v == RbSmcSwitching::kTanh ? RbSmcSwitching::kSgn : RbSmcSwitching::kTanh;
